@@ -1,0 +1,22 @@
+// The library owns neighbour traversal (STYLE.md, 4): kernels write the pair body only.
+#pragma once
+
+#include "greenwater/config.hpp"
+#include "greenwater/neighbour_search.hpp"
+#include "greenwater/types.hpp"
+
+namespace gw {
+
+/// Calls body(j, x_ij, r_ij) for every neighbour j of i, with x_ij = x_j - x_i, r_ij = ||x_ij||.
+template <int Dim, class Real, class Body>
+GW_HOST_DEVICE inline void for_each_neighbour(const NeighbourView& nb, const Vec<Dim, Real>* x, Index i,
+                                              const Vec<Dim, Real>& xi, Body&& body) {
+  const Index end = nb.offsets[i + 1];
+  for (Index k = nb.offsets[i]; k < end; ++k) {
+    const Index j = nb.indices[k];
+    const Vec<Dim, Real> xij = x[j] - xi;
+    body(j, xij, xij.norm());
+  }
+}
+
+}  // namespace gw

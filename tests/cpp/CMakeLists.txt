@@ -1,0 +1,9 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(greenwater_tests
+  test_neighbour_search.cpp
+  test_operators.cpp
+  test_weighting.cpp)
+target_link_libraries(greenwater_tests PRIVATE greenwater::core GTest::gtest GTest::gtest_main)
+gtest_discover_tests(greenwater_tests DISCOVERY_TIMEOUT 60)
