@@ -155,7 +155,8 @@ void bind(py::module_& m, const char* name) {
              return o.time_laplacian(v, w, fp, repeats);
            });
 
-  m.def("morton_order", [](const py::array& points, double cell_size) {
+  const std::string suffix = std::string(name).substr(std::string("Operators").size());  // "2d", ...
+  m.def(("morton_order" + suffix).c_str(), [](const py::array& points, double cell_size) {
     const Index n = check_array<Real>(points, "points", Dim);
     std::vector<Index> order;
     {
@@ -164,7 +165,7 @@ void bind(py::module_& m, const char* name) {
     }
     return py::array_t<Index>(static_cast<py::ssize_t>(order.size()), order.data());
   });
-  m.def("find_neighbours_brute_force", [](const py::array& points, double radius) {
+  m.def(("find_neighbours_brute_force" + suffix).c_str(), [](const py::array& points, double radius) {
     const Index n = check_array<Real>(points, "points", Dim);
     const NeighbourLists l =
         find_neighbours_brute_force<Dim, Real>(Span<const V>{static_cast<const V*>(points.data()), n}, Real(radius));

@@ -24,6 +24,7 @@ enum StencilFlag : std::uint8_t {
   stencil_ok = 0,
   stencil_isolated = 1,         // no neighbour (or zero total weight): operators return 0
   stencil_ill_conditioned = 2,  // regularised inverse used
+  stencil_degenerate = 4,       // an operator's normalising sum is not positive (e.g. (3.36) at a corner): value 0
 };
 
 template <class Real>

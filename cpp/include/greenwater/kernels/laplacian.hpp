@@ -80,7 +80,7 @@ struct SumLaplacianKernel {
       quality[i] = stencil_ok;
     } else {
       out[i] = Real(0);
-      quality[i] = stencil_isolated;
+      quality[i] = nb.offsets[i + 1] > nb.offsets[i] ? stencil_degenerate : stencil_isolated;
     }
   }
 };

@@ -1,0 +1,32 @@
+"""greenwater: a meshless Lagrangian solver for violent free-surface flows.
+
+The method is Lagrangian Differencing Dynamics (LDD, Bašić 2019). This package exposes the
+C++ core (``greenwater._core``) through a small, typed Python API.
+"""
+
+from greenwater._core import __version__
+from greenwater.backends import backends, build_info, num_threads, set_num_threads
+from greenwater.operators import (
+    LAPLACIANS,
+    WEIGHTINGS,
+    GreenwaterWarning,
+    Operators,
+    default_kernels,
+    morton_order,
+    weight,
+)
+
+__all__ = [
+    "__version__",
+    "backends",
+    "build_info",
+    "num_threads",
+    "set_num_threads",
+    "Operators",
+    "GreenwaterWarning",
+    "LAPLACIANS",
+    "WEIGHTINGS",
+    "default_kernels",
+    "morton_order",
+    "weight",
+]
