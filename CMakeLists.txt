@@ -27,6 +27,7 @@ include(cmake/greenwater_dependencies.cmake)
 
 # ---- the C++ library greenwater::core -------------------------------------------------------
 add_library(greenwater_core STATIC
+  cpp/src/memory_bandwidth.cpp
   cpp/src/morton.cpp
   cpp/src/neighbour_search.cpp
   cpp/src/operators.cpp

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "greenwater/cuda_backend.hpp"
+#include "greenwater/memory_bandwidth.hpp"
 #include "greenwater/operators.hpp"
 #include "greenwater/parallel.hpp"
 #include "greenwater/weighting.hpp"
@@ -30,6 +31,10 @@ PYBIND11_MODULE(_core, m) {
   });
   m.def("openmp_threads", &gw::openmp_threads);
   m.def("set_openmp_threads", &gw::set_openmp_threads, py::arg("n"));
+
+  m.def("stream_triad_bandwidth", &gw::stream_triad_bandwidth, py::arg("n"), py::arg("repeats"),
+        py::call_guard<py::gil_scoped_release>(),
+        "Median bytes/s of a STREAM triad over three arrays of n doubles");
 
   m.def("weighting_names", [] {
     std::vector<std::string> names;

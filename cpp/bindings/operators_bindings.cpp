@@ -165,6 +165,16 @@ void bind(py::module_& m, const char* name) {
     }
     return py::array_t<Index>(static_cast<py::ssize_t>(order.size()), order.data());
   });
+  m.def(("find_neighbours" + suffix).c_str(), [](const py::array& points, double radius) {
+    const Index n = check_array<Real>(points, "points", Dim);
+    NeighbourLists l;
+    {
+      py::gil_scoped_release release;
+      l = find_neighbours<Dim, Real>(Span<const V>{static_cast<const V*>(points.data()), n}, Real(radius));
+    }
+    return py::make_tuple(py::array_t<Index>(static_cast<py::ssize_t>(l.offsets.size()), l.offsets.data()),
+                          py::array_t<Index>(static_cast<py::ssize_t>(l.indices.size()), l.indices.data()));
+  });
   m.def(("find_neighbours_brute_force" + suffix).c_str(), [](const py::array& points, double radius) {
     const Index n = check_array<Real>(points, "points", Dim);
     const NeighbourLists l =
