@@ -32,6 +32,7 @@ add_library(greenwater_core STATIC
   cpp/src/neighbour_search.cpp
   cpp/src/operators.cpp
   cpp/src/parallel.cpp
+  cpp/src/poisson.cpp
   cpp/src/weighting.cpp)
 add_library(greenwater::core ALIAS greenwater_core)
 set_target_properties(greenwater_core PROPERTIES OUTPUT_NAME greenwater EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)

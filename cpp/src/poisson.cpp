@@ -1,0 +1,445 @@
+// The boundary-value-problem operator; see poisson.hpp for the rows and their equations.
+#include "greenwater/poisson.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "greenwater/kernels/poisson_rows.hpp"
+
+namespace gw {
+
+NeumannForm parse_neumann_form(const std::string& name) {
+  if (name == "finite_difference") return NeumannForm::finite_difference;
+  if (name == "taylor") return NeumannForm::taylor;
+  if (name == "linear_extrapolation") return NeumannForm::linear_extrapolation;
+  throw std::invalid_argument("unknown Neumann form '" + name +
+                              "'; choose one of: finite_difference, taylor, linear_extrapolation");
+}
+
+namespace {
+
+template <int Dim, class Real>
+Mat<Dim, Real> inverse_or_zero(const Mat<Dim, Real>& m) {
+  Mat<Dim, Real> inv;
+  guarded_inverse<Dim, Real>(m, inv);
+  return inv;
+}
+
+}  // namespace
+
+template <int Dim, class Real>
+PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBoundary<Dim, Real> boundary,
+                                            PoissonCoefficients<Dim, Real> coefficients, PoissonOptions options)
+    : ops_(ops), n_(ops.size()), bc_(std::move(boundary)), options_(options) {
+  const std::size_t n = static_cast<std::size_t>(n_);
+  auto need = [&](std::size_t got, const char* what, bool optional) {
+    if (!(got == n || (optional && got == 0)))
+      throw std::invalid_argument(std::string(what) + " must have one entry per point (" + std::to_string(n) +
+                                  "), got " + std::to_string(got));
+  };
+  need(bc_.kind.size(), "boundary kind", false);
+  need(bc_.normal.size(), "boundary normal", true);
+  need(bc_.parent.size(), "boundary parent", true);
+  need(bc_.alpha.size(), "Robin alpha", true);
+  need(coefficients.beta.size(), "beta", true);
+  need(coefficients.beta_gradient.size(), "beta gradient", true);
+  need(coefficients.reaction.size(), "reaction", true);
+  if (!(options_.diagonal_shift >= 0.0)) throw std::invalid_argument("diagonal_shift must be >= 0");
+  if (!(options_.lambda_laplacian >= 0.0 && options_.lambda_laplacian <= 1.0))
+    throw std::invalid_argument("lambda_laplacian must lie in [0, 1] (thesis (3.19))");
+  if (bc_.normal.empty()) bc_.normal.assign(n, Vec<Dim, Real>::Zero());
+  if (bc_.parent.empty()) bc_.parent.assign(n, -1);
+  if (bc_.alpha.empty()) bc_.alpha.assign(n, Real(0));
+  const auto& x = ops_.positions();
+  for (Index i = 0; i < n_; ++i) {
+    const auto k = bc_.kind[i];
+    if (static_cast<int>(k) > 3) throw std::invalid_argument("point " + std::to_string(i) + ": unknown boundary kind");
+    if (k == BoundaryCondition::neumann || k == BoundaryCondition::robin) {
+      const Index p = bc_.parent[i];
+      if (p < 0 || p >= n_ || p == i || bc_.kind[p] != BoundaryCondition::interior)
+        throw std::invalid_argument("point " + std::to_string(i) +
+                                    ": a Neumann or Robin point needs an interior parent point (got parent " +
+                                    std::to_string(p) + ")");
+      if ((x[p] - x[i]).norm() <= Real(0))
+        throw std::invalid_argument("point " + std::to_string(i) + " coincides with its parent");
+      const Real nn = bc_.normal[i].norm();
+      if (!(nn > Real(0)) || !std::isfinite(double(nn)))
+        throw std::invalid_argument("point " + std::to_string(i) + ": a Neumann or Robin point needs a normal");
+      bc_.normal[i] /= nn;
+    }
+  }
+
+  beta_ = coefficients.beta.empty() ? std::vector<Real>(n, Real(1)) : coefficients.beta;
+  reaction_ = coefficients.reaction.empty() ? std::vector<Real>(n, Real(0)) : coefficients.reaction;
+
+  // Stencils: the Laplacian's weighting KL and the gradient's KG (the sum version uses KL for both).
+  const LaplacianVariant v = options_.laplacian;
+  const Weighting kl = options_.weighting.laplacian;
+  const Weighting kg = v == LaplacianVariant::sum ? kl : options_.weighting.gradient;
+  std::vector<Mat<Dim, Real>> bl(n), bg(n);
+  std::vector<Vec<Dim, Real>> o(n);
+  inv_omega_l_.resize(n);
+  inv_omega_g_.resize(n);
+  bo_.resize(n);
+  ops_.renormalisation(kl, bl.data(), o.data(), bo_.data(), inv_omega_l_.data(), nullptr);
+  ops_.renormalisation(kg, bg.data(), nullptr, nullptr, inv_omega_g_.data(), nullptr);
+  b_l_ = bl;
+  b_g_ = bg;
+
+  // grad(beta) . grad(u): coefficients psi_ij (B_i grad beta_i) . x_ij, eq. (3.10)
+  std::vector<Vec<Dim, Real>> grad_beta = coefficients.beta_gradient;
+  if (grad_beta.empty()) {
+    grad_beta.resize(n);
+    if (!coefficients.beta.empty()) ops_.gradient(kg, {beta_.data(), n_, 1}, grad_beta.data());
+    else std::fill(grad_beta.begin(), grad_beta.end(), Vec<Dim, Real>::Zero());
+  }
+  grad_term_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) grad_term_[i] = (bg[i] * grad_beta[i]) * inv_omega_g_[i];
+
+  const NeighbourLists& nb = ops_.neighbours();
+  const double h = double(ops_.radius());
+  auto wl = [&](double r) { return weight(kl, r / h); };
+  auto wg = [&](double r) { return weight(kg, r / h); };
+
+  // Per-point data of each variant (§3.3.2).
+  m_.assign(n, Vec<Dim, Real>::Zero());
+  p_.assign(n, Vec<Dim, Real>::Zero());
+  cb_.assign(v == LaplacianVariant::full_inverse ? n : 0, Mat<Dim, Real>::Zero());
+  laplacian_factor_.assign(n, Real(0));
+  if (v == LaplacianVariant::sph) {
+    density_.assign(n, Real(0));
+    for (Index i = 0; i < n_; ++i) {
+      double s = weight(kl, 0.0);
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) s += wl((x[nb.indices[k]] - x[i]).norm());
+      density_[i] = Real(s);
+    }
+  }
+  for (Index i = 0; i < n_; ++i) {
+    if (bc_.kind[i] != BoundaryCondition::interior) continue;
+    const Vec<Dim, Real> xi = x[i];
+    if (v == LaplacianVariant::naive) {  // (3.30): P_i = B_G sum_k psi^L_ik x_ik / r_ik^2
+      Vec<Dim, Real> t = Vec<Dim, Real>::Zero();
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) {
+        const Vec<Dim, Real> xk = x[nb.indices[k]] - xi;
+        const Real r2 = xk.squaredNorm();
+        if (r2 > Real(0)) t += Real(wl(std::sqrt(double(r2))) / double(r2)) * xk;
+      }
+      p_[i] = bg[i] * (t * inv_omega_l_[i]);
+    } else if (v == LaplacianVariant::basic_inverse || v == LaplacianVariant::full_inverse) {
+      Mat<Dim, Real> cbi = Mat<Dim, Real>::Zero();
+      if (v == LaplacianVariant::full_inverse) {  // (3.38): C_i B_i
+        Mat<Dim, Real> c = Mat<Dim, Real>::Zero();
+        for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) {
+          const Vec<Dim, Real> xk = x[nb.indices[k]] - xi;
+          c += Real(wg(xk.norm())) * (squares(xk) * xk.transpose());
+        }
+        cbi = (c * inv_omega_g_[i]) * bg[i];
+        cb_[i] = cbi;
+      }
+      Mat<Dim, Real> mm = Mat<Dim, Real>::Zero();  // (3.43) / (3.39)
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) {
+        const Vec<Dim, Real> xk = x[nb.indices[k]] - xi;
+        const Vec<Dim, Real> q = squares(xk) - cbi * xk;
+        mm += Real(wl(xk.norm())) * (q * q.transpose());
+      }
+      const Vec<Dim, Real> mi = inverse_or_zero<Dim, Real>(mm) * Vec<Dim, Real>::Ones();
+      Vec<Dim, Real> t = Vec<Dim, Real>::Zero();
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) {
+        const Vec<Dim, Real> xk = x[nb.indices[k]] - xi;
+        const Vec<Dim, Real> q = squares(xk) - cbi * xk;
+        t += Real(2 * wl(xk.norm()) * double(mi.dot(q))) * xk;
+      }
+      m_[i] = mi;
+      p_[i] = bg[i] * t;
+    }
+  }
+
+  // Row scales, shifts and boundary data.
+  scale_.assign(n, Real(1));
+  diag_.assign(n, Real(-1));
+  parent_vector_.assign(n, Vec<Dim, Real>::Zero());
+  std::vector<Real> shift(n, Real(0));
+  const double eps = options_.diagonal_shift;
+  for (Index i = 0; i < n_; ++i) {
+    const auto k = bc_.kind[i];
+    if (k == BoundaryCondition::interior) {
+      if (v == LaplacianVariant::sum) {  // S_i of (3.36), then beta_i 2d / S_i
+        auto s_of = [&](const Vec<Dim, Real>& bo) {
+          double s = 0;
+          for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+            const Vec<Dim, Real> xk = x[nb.indices[e]] - x[i];
+            const double xb = double(xk.dot(bo));
+            const double c = 1.0 - (options_.positive_stencil && xb > 1.0 ? 1.0 : xb);
+            s += wl(xk.norm()) * double(xk.squaredNorm()) * c;
+          }
+          return s;
+        };
+        double s = s_of(bo_[i]);
+        if (!(s > 0.0)) {  // degenerate: drop the irregularity correction on this row
+          bo_[i].setZero();
+          s = s_of(bo_[i]);
+          ++degenerate_;
+        }
+        laplacian_factor_[i] = s > 0.0 ? Real(double(beta_[i]) * 2.0 * Dim / s) : Real(0);
+      }
+      double total = 0;
+      interior_coefficients(i, total);
+      if (total > 0.0) {
+        scale_[i] = Real(1.0 / total);
+        shift[i] = Real(-(double(reaction_[i]) / total + eps));
+      } else {  // isolated or degenerate: the row pins u_i = 0 (counted in degenerate_rows)
+        scale_[i] = Real(0);
+        shift[i] = Real(-1);
+        ++degenerate_;
+      }
+    } else if (k == BoundaryCondition::dirichlet) {
+      diag_[i] = Real(-1);
+    } else {
+      const Index p = bc_.parent[i];
+      const double d = double((x[p] - x[i]).norm());
+      const double a = k == BoundaryCondition::robin ? double(bc_.alpha[i]) : 0.0;
+      if (options_.neumann == NeumannForm::linear_extrapolation) {
+        shift[i] = Real(-(1.0 + a * d / 2.0 + eps));
+        parent_vector_[i] = (b_l_[p] * bc_.normal[i]) * Real(0.5 * d * double(inv_omega_l_[p]));
+      } else {
+        shift[i] = Real(-(1.0 + a * d + eps));
+      }
+    }
+  }
+  shift_ = shift;
+  if (v != LaplacianVariant::sum) {
+    csr_ = assemble();
+    assembled_ = true;
+  }
+  for (Index i = 0; i < n_; ++i) {
+    const Row r = row(i);
+    double dsum = 0;
+    for (std::size_t e = 0; e < r.cols.size(); ++e)
+      if (r.cols[e] == i) dsum += r.vals[e];
+    diag_[i] = Real(dsum);
+  }
+}
+
+template <int Dim, class Real>
+typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::row(Index i) const {
+  const auto& x = ops_.positions();
+  const NeighbourLists& nb = ops_.neighbours();
+  const double h = double(ops_.radius());
+  const Weighting kl = options_.weighting.laplacian;
+  Row out;
+  const auto kind = bc_.kind[i];
+  if (kind == BoundaryCondition::dirichlet) {
+    out.cols = {i};
+    out.vals = {-1.0};
+    return out;
+  }
+  if (kind != BoundaryCondition::interior) {
+    const Index p = bc_.parent[i];
+    out.cols = {p, i};
+    out.vals = {1.0, double(shift_[i])};
+    if (options_.neumann == NeumannForm::linear_extrapolation) {
+      double sum = 0;
+      for (Index e = nb.offsets[p]; e < nb.offsets[p + 1]; ++e) {
+        const Index k = nb.indices[e];
+        const Vec<Dim, Real> xpk = x[k] - x[p];
+        const double c = weight(kl, double(xpk.norm()) / h) * double(parent_vector_[i].dot(xpk));
+        out.cols.push_back(k);
+        out.vals.push_back(c);
+        sum += c;
+      }
+      out.vals[0] -= sum;
+    }
+    return out;
+  }
+  double total = 0;
+  Row c = interior_coefficients(i, total);
+  const double scale = double(scale_[i]);
+  double diag = 0;
+  for (std::size_t e = 0; e < c.cols.size(); ++e) {
+    out.cols.push_back(c.cols[e]);
+    out.vals.push_back(scale * c.vals[e]);
+    diag -= scale * c.vals[e];
+  }
+  out.cols.push_back(i);
+  out.vals.push_back(diag + double(shift_[i]));
+  return out;
+}
+
+template <int Dim, class Real>
+typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::interior_coefficients(Index i,
+                                                                                          double& total) const {
+  const auto& x = ops_.positions();
+  const NeighbourLists& nb = ops_.neighbours();
+  const double h = double(ops_.radius());
+  const LaplacianVariant v = options_.laplacian;
+  const Weighting kl = options_.weighting.laplacian;
+  const Weighting kg = v == LaplacianVariant::sum ? kl : options_.weighting.gradient;
+  const Vec<Dim, Real> xi = x[i];
+  Row out;
+  total = 0;
+  for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+    const Index j = nb.indices[e];
+    const Vec<Dim, Real> xij = x[j] - xi;
+    const double r = double(xij.norm());
+    const double w_l = weight(kl, r / h), w_g = weight(kg, r / h);
+    double aij = 0;
+    switch (v) {
+      case LaplacianVariant::sum: {  // (3.57): laplacian_factor already holds beta_i 2d / S_i
+        const double xb = double(xij.dot(bo_[i]));
+        const double c = 1.0 - (options_.positive_stencil && xb > 1.0 ? 1.0 : xb);
+        aij = w_l * (double(laplacian_factor_[i]) * c + double(grad_term_[i].dot(xij)));
+        break;
+      }
+      case LaplacianVariant::naive:  // (3.30)
+        aij = 2.0 * Dim *
+              ((r > 0 ? w_l * double(inv_omega_l_[i]) / (r * r) : 0.0) - w_g * double(inv_omega_g_[i]) * double(p_[i].dot(xij)));
+        break;
+      case LaplacianVariant::basic_inverse:
+      case LaplacianVariant::full_inverse: {  // (3.44), (3.40)
+        Vec<Dim, Real> q = squares(xij);
+        if (v == LaplacianVariant::full_inverse) q -= cb_[i] * xij;
+        aij = 2.0 * w_l * double(m_[i].dot(q)) - w_g * double(inv_omega_g_[i]) * double(p_[i].dot(xij));
+        break;
+      }
+      case LaplacianVariant::sph:
+        aij = r > 0 ? -2.0 * weight_derivative(kl, r / h) / (h * r * double(density_[j])) : 0.0;
+        break;
+      default:
+        throw std::invalid_argument("unknown Laplacian variant");
+    }
+    if (v != LaplacianVariant::sum) aij = double(beta_[i]) * aij + w_g * double(grad_term_[i].dot(xij));
+    out.cols.push_back(j);
+    out.vals.push_back(aij);
+    total += aij;
+  }
+  return out;
+}
+
+template <int Dim, class Real>
+CsrMatrix<Real> PoissonOperator<Dim, Real>::assemble() const {
+  CsrMatrix<Real> m;
+  m.rows = n_;
+  m.offsets.assign(static_cast<std::size_t>(n_) + 1, 0);
+  for (Index i = 0; i < n_; ++i) {
+    Row r = row(i);
+    // merge duplicate columns (the linear-extrapolation row lists the parent twice)
+    std::vector<std::pair<Index, double>> e;
+    for (std::size_t k = 0; k < r.cols.size(); ++k) e.emplace_back(r.cols[k], r.vals[k]);
+    std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      if (!m.columns.empty() && static_cast<Index>(m.columns.size()) > m.offsets[i] && m.columns.back() == e[k].first) {
+        m.values.back() += Real(e[k].second);
+      } else {
+        m.columns.push_back(e[k].first);
+        m.values.push_back(Real(e[k].second));
+      }
+    }
+    m.offsets[i + 1] = static_cast<Index>(m.columns.size());
+  }
+  return m;
+}
+
+namespace {
+template <int Dim, class Real>
+struct SumApplyLaunch {
+  const Vec<Dim, Real>* x;
+  NeighbourView nb;
+  Real inv_radius;
+  SumPoissonRowData<Dim, Real> data;
+  const Real* u;
+  Real* y;
+  Index n;
+  template <class K>
+  void operator()(K) const {
+    parallel_for(backend::OpenMP{}, n, SumPoissonApplyKernel<Dim, Real, K>{x, nb, inv_radius, data, u, y});
+  }
+};
+}  // namespace
+
+template <int Dim, class Real>
+void PoissonOperator<Dim, Real>::apply(const Real* u, Real* y) const {
+  if (assembled_) {
+    csr_.apply(u, y);
+    return;
+  }
+  const SumPoissonRowData<Dim, Real> data{reinterpret_cast<const std::uint8_t*>(bc_.kind.data()),
+                                          bo_.data(),
+                                          laplacian_factor_.data(),
+                                          grad_term_.data(),
+                                          scale_.data(),
+                                          shift_.data(),
+                                          bc_.parent.data(),
+                                          parent_vector_.data(),
+                                          options_.positive_stencil,
+                                          options_.neumann == NeumannForm::linear_extrapolation};
+  const NeighbourView nb = view(ops_.neighbours());
+  visit_weighting(options_.weighting.laplacian,
+                  SumApplyLaunch<Dim, Real>{ops_.positions().data(), nb, Real(1) / ops_.radius(), data, u, y, n_});
+}
+
+template <int Dim, class Real>
+void PoissonOperator<Dim, Real>::diagonal(Real* d) const {
+  std::copy(diag_.begin(), diag_.end(), d);
+}
+
+template <int Dim, class Real>
+void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) const {
+  const auto& x = ops_.positions();
+  const double lambda = options_.neumann == NeumannForm::taylor ? options_.lambda_laplacian : 0.0;
+  for (Index i = 0; i < n_; ++i) {
+    const auto k = bc_.kind[i];
+    if (k == BoundaryCondition::interior) {
+      b[i] = scale_[i] * values[i];
+    } else if (k == BoundaryCondition::dirichlet) {
+      b[i] = -values[i];
+    } else {
+      const Index p = bc_.parent[i];
+      const double d = double((x[p] - x[i]).norm());
+      if (options_.neumann == NeumannForm::linear_extrapolation) {
+        b[i] = Real(-0.5 * d * double(values[i]));
+      } else {  // (3.59): -d (q - lambda_L r_w lap_p), r_w = d / 2, lap_p = f_p / beta_p
+        const double lap_p = double(values[p]) / double(beta_[p]);
+        b[i] = Real(-d * double(values[i]) + lambda * 0.5 * d * d * lap_p);
+      }
+    }
+  }
+}
+
+template <int Dim, class Real>
+std::vector<Index> PoissonOperator<Dim, Real>::unconstrained_clumps() const {
+  // union-find over the matrix graph (an entry a_ij != 0 joins i and j)
+  std::vector<Index> root(static_cast<std::size_t>(n_));
+  for (Index i = 0; i < n_; ++i) root[i] = i;
+  auto find = [&](Index i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const CsrMatrix<Real> m = assembled_ ? csr_ : assemble();
+  for (Index i = 0; i < n_; ++i)
+    for (Index k = m.offsets[i]; k < m.offsets[i + 1]; ++k)
+      if (m.values[k] != Real(0)) root[find(i)] = find(m.columns[k]);
+  std::vector<char> constrained(static_cast<std::size_t>(n_), 0);
+  for (Index i = 0; i < n_; ++i) {
+    const bool pinned = bc_.kind[i] == BoundaryCondition::dirichlet ||
+                        (bc_.kind[i] == BoundaryCondition::robin && bc_.alpha[i] != Real(0)) ||
+                        (bc_.kind[i] == BoundaryCondition::interior && (reaction_[i] != Real(0) || scale_[i] == Real(0)));
+    if (pinned) constrained[find(i)] = 1;
+  }
+  std::vector<Index> reps;
+  std::vector<char> seen(static_cast<std::size_t>(n_), 0);
+  for (Index i = 0; i < n_; ++i) {
+    const Index r = find(i);
+    if (!constrained[r] && !seen[r]) {
+      seen[r] = 1;
+      reps.push_back(i);
+    }
+  }
+  return reps;
+}
+
+#define GW_INSTANTIATE(D, R) template class PoissonOperator<D, R>;
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw

@@ -1,0 +1,141 @@
+// Krylov solvers (appendix D) on assembled matrices with known solutions: convergence to the
+// direct answer, breakdown and non-convergence reported as such, deterministic iterates.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "greenwater/krylov.hpp"
+#include "greenwater/sparse_matrix.hpp"
+
+namespace gw {
+
+namespace {
+
+/// 2D five-point convection-diffusion on an m x m grid with Dirichlet walls folded in:
+/// -lap u + c . grad u, upwinded; symmetric (SPD) for c = 0.
+CsrMatrix<double> convection_diffusion(int m, double cx, double cy) {
+  CsrMatrix<double> a;
+  a.rows = m * m;
+  const double h = 1.0 / (m + 1);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const Index row = j * m + i;
+      auto add = [&](int ii, int jj, double v) {
+        if (ii < 0 || jj < 0 || ii >= m || jj >= m) return;
+        a.columns.push_back(jj * m + ii);
+        a.values.push_back(v);
+      };
+      add(i, j - 1, -1.0 / (h * h) - cy / h);
+      add(i - 1, j, -1.0 / (h * h) - cx / h);
+      add(i, j, 4.0 / (h * h) + (cx + cy) / h);
+      add(i + 1, j, -1.0 / (h * h));
+      add(i, j + 1, -1.0 / (h * h));
+      a.offsets.push_back(static_cast<Index>(a.columns.size()));
+      (void)row;
+    }
+  return a;
+}
+
+std::string method_name(krylov::Method m) {
+  static const char* names[] = {"cg", "bicgstab", "gmres", "tfqmr", "qmrcgstab"};
+  return names[static_cast<int>(m)];
+}
+
+double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+}  // namespace
+
+class KrylovMethods : public ::testing::TestWithParam<krylov::Method> {};
+
+TEST_P(KrylovMethods, ConvergeToTheExactSolution) {
+  const krylov::Method method = GetParam();
+  const bool symmetric = method == krylov::Method::cg;
+  const CsrMatrix<double> a = convection_diffusion(30, symmetric ? 0.0 : 40.0, symmetric ? 0.0 : 25.0);
+  const Index n = a.rows;
+  std::vector<double> exact(n), b(n), x(n, 0.0);
+  for (Index i = 0; i < n; ++i) exact[i] = std::sin(0.1 * i) + 0.01 * i;
+  a.apply(exact.data(), b.data());
+  krylov::Control c;
+  c.tolerance = 1e-10;
+  c.max_iterations = 2000;
+  c.restart = 40;
+  c.exact = exact.data();
+  const krylov::JacobiPreconditioner<double> jacobi(a);
+  const krylov::Result r = krylov::solve(method, a, jacobi, b.data(), x.data(), c);
+  EXPECT_TRUE(r.converged()) << krylov::status_name(r.status) << " " << r.message;
+  EXPECT_LT(r.residual, 1e-9);
+  EXPECT_LT(max_diff(x, exact), 1e-6);
+  EXPECT_EQ(static_cast<int>(r.residual_history.size()), r.iterations);
+  EXPECT_EQ(r.error_history.size(), r.residual_history.size());
+  EXPECT_LT(r.error_history.back(), 1e-6);
+  EXPECT_GT(r.iterations, 5);
+
+  // warm start from the solution: converged at once
+  krylov::Control c2 = c;
+  c2.exact = nullptr;
+  const krylov::Result again = krylov::solve(method, a, jacobi, b.data(), x.data(), c2);
+  EXPECT_TRUE(again.converged());
+  EXPECT_LE(again.iterations, 1);
+
+  // an iteration limit is reported as such, never as convergence
+  std::vector<double> y(n, 0.0);
+  krylov::Control c3 = c2;
+  c3.max_iterations = 3;
+  const krylov::Result capped = krylov::solve(method, a, jacobi, b.data(), y.data(), c3);
+  EXPECT_EQ(capped.status, krylov::Status::max_iterations);
+  EXPECT_GT(capped.residual, c3.tolerance);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllMethods, KrylovMethods,
+                         ::testing::Values(krylov::Method::cg, krylov::Method::bicgstab, krylov::Method::gmres,
+                                           krylov::Method::tfqmr, krylov::Method::qmrcgstab),
+                         [](const ::testing::TestParamInfo<krylov::Method>& info) { return method_name(info.param); });
+
+TEST(Krylov, ConjugateGradientsReportIndefiniteOperators) {
+  CsrMatrix<double> a;  // diag(1, -1): symmetric indefinite
+  a.rows = 2;
+  a.offsets = {0, 1, 2};
+  a.columns = {0, 1};
+  a.values = {1.0, -1.0};
+  std::vector<double> b = {1.0, 1.0}, x = {0.0, 0.0};
+  const krylov::IdentityPreconditioner<double> id{2};
+  const krylov::Result r = krylov::cg(a, id, b.data(), x.data(), krylov::Control{});
+  EXPECT_EQ(r.status, krylov::Status::breakdown);
+  EXPECT_FALSE(r.message.empty());
+}
+
+TEST(Krylov, ZeroRightHandSideGivesZero) {
+  const CsrMatrix<double> a = convection_diffusion(5, 0, 0);
+  std::vector<double> b(a.rows, 0.0), x(a.rows, 0.0);
+  const krylov::IdentityPreconditioner<double> id{a.rows};
+  for (auto m : {krylov::Method::cg, krylov::Method::bicgstab, krylov::Method::gmres, krylov::Method::tfqmr,
+                 krylov::Method::qmrcgstab}) {
+    const krylov::Result r = krylov::solve(m, a, id, b.data(), x.data(), krylov::Control{});
+    EXPECT_TRUE(r.converged());
+    EXPECT_EQ(r.iterations, 0);
+  }
+}
+
+TEST(Krylov, SingleVersusDoublePrecision) {
+  const CsrMatrix<double> a = convection_diffusion(20, 10.0, 5.0);
+  CsrMatrix<float> af;
+  af.rows = a.rows;
+  af.offsets = a.offsets;
+  af.columns = a.columns;
+  af.values.assign(a.values.begin(), a.values.end());
+  std::vector<float> exact(a.rows), b(a.rows), x(a.rows, 0.0f);
+  for (Index i = 0; i < a.rows; ++i) exact[i] = std::cos(0.05f * i);
+  af.apply(exact.data(), b.data());
+  krylov::Control c;
+  c.tolerance = 1e-5;
+  const krylov::JacobiPreconditioner<float> jacobi(af);
+  const krylov::Result r = krylov::bicgstab(af, jacobi, b.data(), x.data(), c);
+  EXPECT_TRUE(r.converged()) << r.message;
+  for (Index i = 0; i < a.rows; ++i) EXPECT_NEAR(x[i], exact[i], 1e-3);
+}
+
+}  // namespace gw

@@ -1,0 +1,219 @@
+// The boundary-value-problem operator (§3.6.1-3.6.2): matrix-free rows equal the assembled
+// ones; M-matrix properties of the positive sum stencil; exact solutions of quadratic
+// problems on regular grids (Dirichlet, Neumann with the Taylor correction and the linear
+// extrapolation); error decreasing under refinement on scattered clouds; singular systems found.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "greenwater/krylov.hpp"
+#include "greenwater/poisson.hpp"
+#include "test_support.hpp"
+
+namespace gw {
+
+namespace {
+
+/// Unit-square lattice of m x m points; the outer ring is the boundary (on the square's edges),
+/// interior points scattered by c. Left edge: `left` condition with parent = the next column.
+struct SquareProblem {
+  std::vector<Vec<2, double>> x;
+  PoissonBoundary<2, double> bc;
+};
+
+SquareProblem square(int m, double c, BoundaryCondition left, unsigned seed = 3) {
+  SquareProblem p;
+  const double dx = 1.0 / (m - 1);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const bool edge = i == 0 || j == 0 || i == m - 1 || j == m - 1;
+      Vec<2, double> pt(i * dx, j * dx);
+      if (!edge && !(i == 1 && left != BoundaryCondition::dirichlet)) pt += Vec<2, double>(u(rng), u(rng)) * (c * dx / 2);
+      p.x.push_back(pt);
+      BoundaryCondition k = edge ? BoundaryCondition::dirichlet : BoundaryCondition::interior;
+      Index parent = -1;
+      Vec<2, double> n = Vec<2, double>::Zero();
+      if (i == 0 && j > 0 && j < m - 1 && left != BoundaryCondition::dirichlet) {
+        k = left;
+        parent = j * m + 1;
+        n = Vec<2, double>(-1.0, 0.0);
+      }
+      p.bc.kind.push_back(k);
+      p.bc.parent.push_back(parent);
+      p.bc.normal.push_back(n);
+    }
+  return p;
+}
+
+krylov::Result solve(const PoissonOperator<2, double>& a, std::vector<double>& u, const std::vector<double>& values) {
+  std::vector<double> b(values.size());
+  a.right_hand_side(values.data(), b.data());
+  krylov::Control c;
+  c.tolerance = 1e-12;
+  c.max_iterations = 5000;
+  const krylov::JacobiPreconditioner<double> jacobi(a);
+  return krylov::bicgstab(a, jacobi, b.data(), u.data(), c);
+}
+
+double relative_error(const std::vector<double>& u, const std::vector<double>& exact) {
+  double e = 0, s = 0;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    e += (u[i] - exact[i]) * (u[i] - exact[i]);
+    s += exact[i] * exact[i];
+  }
+  return std::sqrt(e / s);
+}
+
+}  // namespace
+
+TEST(Poisson, MatrixFreeRowsEqualAssembledRows) {
+  for (auto form : {NeumannForm::taylor, NeumannForm::linear_extrapolation}) {
+    SquareProblem p = square(20, 0.6, BoundaryCondition::robin);
+    p.bc.alpha.assign(p.x.size(), 0.7);
+    auto ops = make_operators<2, double>(p.x, 2.7 / 19, Weighting::wendland_c2);
+    PoissonCoefficients<2, double> coef;
+    for (const auto& pt : p.x) coef.beta.push_back(2.0 + std::sin(pt[0] * pt[1]));
+    coef.reaction.assign(p.x.size(), 0.3);
+    PoissonOptions opt;
+    opt.neumann = form;
+    const PoissonOperator<2, double> a(*ops, p.bc, coef, opt);
+    ASSERT_TRUE(a.matrix_free());
+    const CsrMatrix<double> m = a.assemble();
+    std::vector<double> u(p.x.size()), y1(p.x.size()), y2(p.x.size());
+    for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::cos(3.0 * p.x[i][0]) + p.x[i][1];
+    a.apply(u.data(), y1.data());
+    m.apply(u.data(), y2.data());
+    for (std::size_t i = 0; i < u.size(); ++i) ASSERT_NEAR(y1[i], y2[i], 1e-12 * (1 + std::abs(y2[i]))) << i;
+    std::vector<double> d(u.size()), dm(u.size());
+    a.diagonal(d.data());
+    m.diagonal(dm.data());
+    for (std::size_t i = 0; i < u.size(); ++i) ASSERT_NEAR(d[i], dm[i], 1e-12);
+  }
+}
+
+TEST(Poisson, PositiveSumStencilGivesAnMMatrix) {
+  SquareProblem p = square(24, 0.9, BoundaryCondition::neumann);
+  auto ops = make_operators<2, double>(p.x, 3.5 / 23, Weighting::wendland_c2);
+  const PoissonOperator<2, double> a(*ops, p.bc, {}, PoissonOptions{});
+  const CsrMatrix<double> m = a.assemble();
+  for (Index i = 0; i < m.rows; ++i) {
+    double diag = 0, off = 0;
+    for (Index k = m.offsets[i]; k < m.offsets[i + 1]; ++k) {
+      if (m.columns[k] == i) {
+        diag += m.values[k];
+      } else {
+        ASSERT_GE(m.values[k], 0.0) << "row " << i;  // sign pattern of the (negated) L-matrix
+        off += m.values[k];
+      }
+    }
+    ASSERT_LT(diag, 0.0);
+    ASSERT_GE(std::abs(diag), off * (1 - 1e-12)) << "row " << i;  // weak diagonal dominance (3.61)-(3.63)
+  }
+  EXPECT_TRUE(a.unconstrained_clumps().empty());  // every point reaches a Dirichlet point
+  // without the clamp the same cloud has negative off-diagonal entries
+  PoissonOptions raw;
+  raw.positive_stencil = false;
+  const CsrMatrix<double> mr = PoissonOperator<2, double>(*ops, p.bc, {}, raw).assemble();
+  int negative = 0;
+  for (Index i = 0; i < mr.rows; ++i)
+    for (Index k = mr.offsets[i]; k < mr.offsets[i + 1]; ++k) negative += mr.columns[k] != i && mr.values[k] < 0;
+  EXPECT_GT(negative, 0);
+}
+
+TEST(Poisson, SingularSystemsAreDetected) {
+  SquareProblem p = square(12, 0.3, BoundaryCondition::neumann);
+  // turn every Dirichlet point into a Neumann one: no point fixes the level of u
+  for (std::size_t i = 0; i < p.x.size(); ++i)
+    if (p.bc.kind[i] == BoundaryCondition::dirichlet) p.bc.kind[i] = BoundaryCondition::interior;
+  auto ops = make_operators<2, double>(p.x, 2.7 / 11, Weighting::wendland_c2);
+  const PoissonOperator<2, double> a(*ops, p.bc, {}, PoissonOptions{});
+  EXPECT_EQ(a.unconstrained_clumps().size(), 1u);
+}
+
+TEST(Poisson, QuadraticSolutionsAreExactOnRegularGrids) {
+  // u = x^2 + 0.5 y: lap u = 2, du/dn = 0 on the left edge (n = -x), u_nn = lap u there.
+  for (auto variant : {LaplacianVariant::sum, LaplacianVariant::naive, LaplacianVariant::basic_inverse,
+                       LaplacianVariant::full_inverse}) {
+    for (auto left : {BoundaryCondition::dirichlet, BoundaryCondition::neumann}) {
+      for (auto form : {NeumannForm::taylor, NeumannForm::linear_extrapolation}) {
+        SquareProblem p = square(16, 0.0, left);
+        auto ops = make_operators<2, double>(p.x, 1.5 / 15, Weighting::wendland_c2);
+        PoissonOptions opt;
+        opt.laplacian = variant;
+        opt.weighting = default_weighting(variant);
+        opt.neumann = form;
+        opt.diagonal_shift = 0.0;
+        const PoissonOperator<2, double> a(*ops, p.bc, {}, opt);
+        std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
+        for (std::size_t i = 0; i < p.x.size(); ++i) {
+          exact[i] = p.x[i][0] * p.x[i][0] + 0.5 * p.x[i][1];
+          values[i] = p.bc.kind[i] == BoundaryCondition::interior    ? 2.0
+                      : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i]
+                                                                     : 0.0;
+        }
+        const krylov::Result r = solve(a, u, values);
+        ASSERT_TRUE(r.converged()) << r.message;
+        EXPECT_LT(relative_error(u, exact), 1e-9) << laplacian_name(variant) << " left=" << int(left);
+      }
+    }
+  }
+}
+
+TEST(Poisson, FiniteDifferenceNeumannIsOnlyFirstOrder) {
+  double previous = 0;
+  for (int m : {11, 21, 41}) {
+    SquareProblem p = square(m, 0.0, BoundaryCondition::neumann);
+    auto ops = make_operators<2, double>(p.x, 1.5 / (m - 1), Weighting::wendland_c2);
+    PoissonOptions opt;
+    opt.neumann = NeumannForm::finite_difference;
+    const PoissonOperator<2, double> a(*ops, p.bc, {}, opt);
+    std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      exact[i] = p.x[i][0] * p.x[i][0] + 0.5 * p.x[i][1];
+      values[i] = p.bc.kind[i] == BoundaryCondition::interior ? 2.0 : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i] : 0.0;
+    }
+    ASSERT_TRUE(solve(a, u, values).converged());
+    const double e = relative_error(u, exact);
+    EXPECT_GT(e, 1e-6);  // not exact
+    if (previous > 0) EXPECT_NEAR(previous / e, 2.0, 0.6) << "m=" << m;  // halves with the spacing
+    previous = e;
+  }
+}
+
+TEST(Poisson, ScatteredDirichletErrorDecreasesUnderRefinement) {
+  // lap u = f for u = exp(x) sin(2y) + x y, c = 60 %, h = 2.7 dx (§5.1.2.1 set-up)
+  std::vector<double> errors;
+  for (int m : {16, 32, 64}) {
+    SquareProblem p = square(m, 0.6, BoundaryCondition::dirichlet);
+    auto ops = make_operators<2, double>(p.x, 2.7 / (m - 1), Weighting::wendland_c2);
+    const PoissonOperator<2, double> a(*ops, p.bc, {}, PoissonOptions{});
+    std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
+    for (std::size_t i = 0; i < p.x.size(); ++i) {
+      const double X = p.x[i][0], Y = p.x[i][1];
+      exact[i] = std::exp(X) * std::sin(2 * Y) + X * Y;
+      values[i] = p.bc.kind[i] == BoundaryCondition::interior ? -3.0 * std::exp(X) * std::sin(2 * Y) : exact[i];
+    }
+    ASSERT_TRUE(solve(a, u, values).converged());
+    errors.push_back(relative_error(u, exact));
+  }
+  EXPECT_LT(errors[1], 0.6 * errors[0]);
+  EXPECT_LT(errors[2], 0.6 * errors[1]);
+}
+
+TEST(Poisson, RejectsInconsistentBoundaryData) {
+  SquareProblem p = square(8, 0.0, BoundaryCondition::neumann);
+  auto ops = make_operators<2, double>(p.x, 1.5 / 7, Weighting::wendland_c2);
+  auto bad = p.bc;
+  bad.parent[8] = 8;  // its own parent
+  EXPECT_THROW((PoissonOperator<2, double>(*ops, bad, {}, PoissonOptions{})), std::invalid_argument);
+  bad = p.bc;
+  bad.normal[8].setZero();
+  EXPECT_THROW((PoissonOperator<2, double>(*ops, bad, {}, PoissonOptions{})), std::invalid_argument);
+  bad = p.bc;
+  bad.kind.pop_back();
+  EXPECT_THROW((PoissonOperator<2, double>(*ops, bad, {}, PoissonOptions{})), std::invalid_argument);
+}
+
+}  // namespace gw
