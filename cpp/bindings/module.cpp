@@ -13,6 +13,7 @@ namespace py = pybind11;
 
 namespace gw::bindings {
 void bind_operators(py::module_& m);
+void bind_poisson(py::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -58,4 +59,5 @@ PYBIND11_MODULE(_core, m) {
   m.def("normalisation", [](const std::string& name, int dim) { return gw::normalisation(gw::parse_weighting(name), dim); });
 
   gw::bindings::bind_operators(m);
+  gw::bindings::bind_poisson(m);
 }

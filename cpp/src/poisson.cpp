@@ -408,22 +408,28 @@ void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) co
 
 template <int Dim, class Real>
 std::vector<Index> PoissonOperator<Dim, Real>::unconstrained_clumps() const {
-  // union-find over the matrix graph (an entry a_ij != 0 joins i and j)
+  // Union-find over the matrix graph: an interior row couples i with all its neighbours (every
+  // variant), a Neumann or Robin row couples the point with its parent, a Dirichlet row nothing.
   std::vector<Index> root(static_cast<std::size_t>(n_));
   for (Index i = 0; i < n_; ++i) root[i] = i;
   auto find = [&](Index i) {
     while (root[i] != i) i = root[i] = root[root[i]];
     return i;
   };
-  const CsrMatrix<Real> m = assembled_ ? csr_ : assemble();
-  for (Index i = 0; i < n_; ++i)
-    for (Index k = m.offsets[i]; k < m.offsets[i + 1]; ++k)
-      if (m.values[k] != Real(0)) root[find(i)] = find(m.columns[k]);
+  const NeighbourLists& nb = ops_.neighbours();
+  for (Index i = 0; i < n_; ++i) {
+    const auto k = bc_.kind[i];
+    if (k == BoundaryCondition::interior) {
+      for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) root[find(i)] = find(nb.indices[e]);
+    } else if (k != BoundaryCondition::dirichlet) {
+      root[find(i)] = find(bc_.parent[i]);
+    }
+  }
   std::vector<char> constrained(static_cast<std::size_t>(n_), 0);
   for (Index i = 0; i < n_; ++i) {
-    const bool pinned = bc_.kind[i] == BoundaryCondition::dirichlet ||
-                        (bc_.kind[i] == BoundaryCondition::robin && bc_.alpha[i] != Real(0)) ||
-                        (bc_.kind[i] == BoundaryCondition::interior && (reaction_[i] != Real(0) || scale_[i] == Real(0)));
+    const auto k = bc_.kind[i];
+    const bool pinned = k == BoundaryCondition::dirichlet || (k == BoundaryCondition::robin && bc_.alpha[i] != Real(0)) ||
+                        (k == BoundaryCondition::interior && (reaction_[i] != Real(0) || scale_[i] == Real(0)));
     if (pinned) constrained[find(i)] = 1;
   }
   std::vector<Index> reps;

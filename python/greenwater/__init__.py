@@ -5,6 +5,7 @@ C++ core (``greenwater._core``) through a small, typed Python API.
 """
 
 from greenwater._core import __version__
+from greenwater import clouds
 from greenwater.backends import backends, build_info, num_threads, set_num_threads
 from greenwater.operators import (
     LAPLACIANS,
@@ -15,6 +16,7 @@ from greenwater.operators import (
     morton_order,
     weight,
 )
+from greenwater.poisson import SOLVERS, Boundary, PoissonProblem, PoissonSolution, SolverError
 
 __all__ = [
     "__version__",
@@ -29,4 +31,10 @@ __all__ = [
     "default_kernels",
     "morton_order",
     "weight",
+    "PoissonProblem",
+    "PoissonSolution",
+    "Boundary",
+    "SolverError",
+    "SOLVERS",
+    "clouds",
 ]

@@ -23,19 +23,22 @@ struct OpenMP {};
 struct Cuda {};
 }  // namespace backend
 
+/// Loops shorter than this run on the calling thread: a parallel region costs more than they do.
+constexpr Index parallel_threshold = 4096;
+
 /// Block size of deterministic reductions. Fixed: changing it changes round-off, not results' meaning.
 constexpr Index reduction_block = 2048;
 
 template <class Kernel>
 void parallel_for(backend::OpenMP, Index n, const Kernel& kernel) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
   for (Index i = 0; i < n; ++i) kernel(i);
 }
 
 /// Same as parallel_for but with dynamic scheduling, for loops whose cost per index varies.
 template <class Kernel>
 void parallel_for_dynamic(backend::OpenMP, Index n, const Kernel& kernel) {
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (Index i = 0; i < n; ++i) kernel(i);
 }
 
@@ -44,7 +47,7 @@ template <class T, class Term>
 T parallel_sum(backend::OpenMP, Index n, const Term& term) {
   const Index blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<T> partial(static_cast<std::size_t>(blocks), T(0));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
   for (Index b = 0; b < blocks; ++b) {
     const Index end = (b + 1) * reduction_block < n ? (b + 1) * reduction_block : n;
     T s(0);

@@ -148,6 +148,12 @@ class Monitor {
     result_.status = s;
     result_.residual = true_residual(x);
     if (!std::isfinite(result_.residual)) result_.status = Status::not_finite;
+    // a breakdown at an iterate that already meets the tolerance is a lucky one: converged
+    if (s == Status::breakdown && result_.residual <= control_.tolerance) {
+      result_.status = Status::converged;
+      result_.message = "converged (" + message + " at the solution)";
+      return result_;
+    }
     if (result_.status == Status::converged && result_.residual > 10.0 * control_.tolerance) {
       // the recurrence said converged but the true residual disagrees (round-off drift)
       result_.status = Status::max_iterations;
