@@ -47,6 +47,21 @@ TEST(Weighting, DerivativeMatchesFiniteDifference) {
   }
 }
 
+TEST(Weighting, FastTwoFifthsPowerMatchesPow) {
+  double worst = 0, worst_f = 0;
+  for (int k = 0; k <= 100000; ++k) {
+    const double q = k / 100000.0;
+    const double e = std::pow(q, 0.4);
+    const double ef = std::pow(float(q), 0.4f);
+    worst = std::max(worst, std::abs(pow_two_fifths(q) - e) / std::max(e, 1e-300));
+    worst_f = std::max(worst_f, std::abs(double(pow_two_fifths(float(q))) - ef) / std::max(ef, 1e-30));
+  }
+  EXPECT_LT(worst, 4e-15);
+  EXPECT_LT(worst_f, 1e-6);
+  EXPECT_EQ(pow_two_fifths(0.0), 0.0);
+  EXPECT_NEAR(pow_two_fifths(1e-40), std::pow(1e-40, 0.4), 1e-30);
+}
+
 TEST(Weighting, NormalisationMatchesClosedForms) {
   const double pi = 3.14159265358979323846;
   // Wendland C2 with support h: 7 / (pi h^2) in 2D, 21 / (2 pi h^3) in 3D.

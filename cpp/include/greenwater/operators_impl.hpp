@@ -101,11 +101,9 @@ class BackendOperators final : public Operators<Dim, Real> {
         break;
       }
       case LaplacianVariant::sum: {
-        const Stencil& s = stencil(w.laplacian);
         visit_weighting(w.laplacian, [&](auto k) {
           using K = decltype(k);
-          parallel_for(B{}, count,
-                       SumLaplacianKernel<Dim, Real, K>{x_.data(), nb, inv_h, s.bo.data(), fv, lap.strided(), flags.data()});
+          parallel_for(B{}, count, SumLaplacianKernel<Dim, Real, K>{x_.data(), nb, inv_h, fv, lap.strided(), flags.data()});
         });
         break;
       }

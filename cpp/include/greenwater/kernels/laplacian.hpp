@@ -55,29 +55,42 @@ struct NaiveLaplacianKernel {
 /// Sum version, eq. (3.36):
 ///   2d sum_j psi_ij f_ij (1 - x_ij . B_i o_i) / sum_j psi_ij r_ij^2 (1 - x_ij . B_i o_i),
 /// with B_i o_i from the same weighting K (a single function, the thesis pairs it with (5.6)).
+/// Both sums are linear in B_i o_i, so they are gathered in the same neighbour pass as the
+/// moments that give B_i (3.9) and o_i (3.12): one weight evaluation per neighbour.
 template <int Dim, class Real, class K>
 struct SumLaplacianKernel {
   const Vec<Dim, Real>* x;
   NeighbourView nb;
   Real inv_radius;
-  const Vec<Dim, Real>* renormalised_offset;
   StridedSpan<const Real> f;
   StridedSpan<Real> out;
   std::uint8_t* quality;
 
   GW_HOST_DEVICE void operator()(Index i) const {
     const Vec<Dim, Real> xi = x[i];
-    const Vec<Dim, Real> bo = renormalised_offset[i];
     const Real fi = f[i];
-    Real num(0), den(0);
+    Mat<Dim, Real> moment = Mat<Dim, Real>::Zero();
+    Vec<Dim, Real> o = Vec<Dim, Real>::Zero(), fx = Vec<Dim, Real>::Zero(), r2x = Vec<Dim, Real>::Zero();
+    Real sf(0), sr2(0);
     for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-      const Real wc = K::w(r * inv_radius) * (Real(1) - xij.dot(bo));
-      num += wc * (f[j] - fi);
-      den += wc * r * r;
+      const Real w = K::w(r * inv_radius);
+      const Real wf = w * (f[j] - fi);
+      const Real wr2 = w * r * r;
+      moment += w * (xij * xij.transpose());
+      o += w * xij;
+      sf += wf;
+      fx += wf * xij;
+      sr2 += wr2;
+      r2x += wr2 * xij;
     });
+    Mat<Dim, Real> b;
+    const std::uint8_t flag = guarded_inverse<Dim, Real>(moment, b);
+    const Vec<Dim, Real> bo = b * o;  // the normalisation by omega_i cancels in B_i o_i
+    const Real num = sf - bo.dot(fx);
+    const Real den = sr2 - bo.dot(r2x);
     if (den > Real(0)) {
       out[i] = Real(2 * Dim) * num / den;
-      quality[i] = stencil_ok;
+      quality[i] = flag;
     } else {
       out[i] = Real(0);
       quality[i] = nb.offsets[i + 1] > nb.offsets[i] ? stencil_degenerate : stencil_isolated;
