@@ -2,7 +2,9 @@
 // The Python class greenwater.PoissonProblem (python/greenwater/poisson.py) validates input.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/poisson.hpp"
@@ -37,7 +39,7 @@ void bind(py::module_& m, const char* name) {
                        const py::object& alpha, const py::object& beta, const py::object& beta_gradient,
                        const py::object& reaction, const std::string& variant, const std::string& lap_kernel,
                        const std::string& grad_kernel, bool positive_stencil, double diagonal_shift,
-                       const std::string& neumann, double lambda_laplacian) {
+                       const std::string& neumann, double lambda_laplacian, const std::string& storage) {
              const Index n = ops.size();
              PoissonBoundary<Dim, Real> bc;
              const auto k = vector_of<std::uint8_t>(kind, n, "kind");
@@ -56,6 +58,7 @@ void bind(py::module_& m, const char* name) {
              opt.diagonal_shift = diagonal_shift;
              opt.neumann = parse_neumann_form(neumann);
              opt.lambda_laplacian = lambda_laplacian;
+             opt.storage = parse_poisson_storage(storage);
              py::gil_scoped_release release;
              return std::make_unique<Op>(ops, std::move(bc), std::move(coef), opt);
            }),
@@ -101,6 +104,27 @@ void bind(py::module_& m, const char* name) {
                                    py::array_t<Index>(static_cast<py::ssize_t>(m.columns.size()), m.columns.data()),
                                    py::array_t<Real>(static_cast<py::ssize_t>(m.values.size()), m.values.data()));
            })
+      .def(
+          "time_apply",
+          [](const Op& a, bool assembled, int repeats) {
+            // median seconds of one y = A x, timed in C++ (the CSR matrix is built once, untimed)
+            const Index n = a.size();
+            std::vector<Real> x(static_cast<std::size_t>(n)), y(static_cast<std::size_t>(n));
+            for (Index i = 0; i < n; ++i) x[i] = Real(std::sin(0.001 * i));
+            std::vector<double> t;
+            py::gil_scoped_release release;
+            CsrMatrix<Real> m;
+            if (assembled) m = a.assemble();
+            for (int r = 0; r < std::max(repeats, 1) + 1; ++r) {  // the first run warms caches, untimed
+              const auto t0 = std::chrono::steady_clock::now();
+              if (assembled) m.apply(x.data(), y.data());
+              else a.apply(x.data(), y.data());
+              if (r) t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            }
+            std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+            return t[t.size() / 2];
+          },
+          py::arg("assembled"), py::arg("repeats"))
       .def(
           "solve",
           [](const Op& a, const py::array& b, py::array x, const std::string& method, double tol, int max_iterations,

@@ -17,6 +17,12 @@ NeumannForm parse_neumann_form(const std::string& name) {
                               "'; choose one of: finite_difference, taylor, linear_extrapolation");
 }
 
+PoissonStorage parse_poisson_storage(const std::string& name) {
+  if (name == "matrix_free") return PoissonStorage::matrix_free;
+  if (name == "stored") return PoissonStorage::stored;
+  throw std::invalid_argument("unknown storage '" + name + "'; choose 'stored' or 'matrix_free'");
+}
+
 namespace {
 
 template <int Dim, class Real>
@@ -211,6 +217,11 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   if (v != LaplacianVariant::sum) {
     csr_ = assemble();
     assembled_ = true;
+  } else if (options_.storage == PoissonStorage::stored) {
+    std::vector<Real> c(static_cast<std::size_t>(nb.entries()));
+    const SumRows rows{*this};
+    visit_weighting(kl, typename SumRows::Store{rows, c.data()});
+    coefficients_ = std::move(c);
   }
   for (Index i = 0; i < n_; ++i) {
     const Row r = row(i);
@@ -340,22 +351,48 @@ CsrMatrix<Real> PoissonOperator<Dim, Real>::assemble() const {
   return m;
 }
 
-namespace {
+/// Launches the sum-version kernels of poisson_rows.hpp with the weighting function as a type.
 template <int Dim, class Real>
-struct SumApplyLaunch {
-  const Vec<Dim, Real>* x;
-  NeighbourView nb;
-  Real inv_radius;
-  SumPoissonRowData<Dim, Real> data;
-  const Real* u;
-  Real* y;
-  Index n;
-  template <class K>
-  void operator()(K) const {
-    parallel_for(backend::OpenMP{}, n, SumPoissonApplyKernel<Dim, Real, K>{x, nb, inv_radius, data, u, y});
+struct PoissonOperator<Dim, Real>::SumRows {
+  const PoissonOperator& op;
+  SumPoissonRowData<Dim, Real> data() const {
+    return {reinterpret_cast<const std::uint8_t*>(op.bc_.kind.data()),
+            op.bo_.data(),
+            op.laplacian_factor_.data(),
+            op.grad_term_.data(),
+            op.scale_.data(),
+            op.shift_.data(),
+            op.bc_.parent.data(),
+            op.parent_vector_.data(),
+            op.options_.positive_stencil,
+            op.options_.neumann == NeumannForm::linear_extrapolation};
   }
+  const Vec<Dim, Real>* x() const { return op.ops_.positions().data(); }
+  NeighbourView nb() const { return view(op.ops_.neighbours()); }
+  Real inv_h() const { return Real(1) / op.ops_.radius(); }
+
+  struct Apply {
+    const SumRows& s;
+    const Real* u;
+    Real* y;
+    template <class K>
+    void operator()(K) const {
+      if (s.op.coefficients_.empty())
+        parallel_for(backend::OpenMP{}, s.op.n_, SumPoissonApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), u, y});
+      else
+        parallel_for(backend::OpenMP{}, s.op.n_,
+                     SumPoissonStoredApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), s.op.coefficients_.data(), u, y});
+    }
+  };
+  struct Store {
+    const SumRows& s;
+    Real* coefficients;
+    template <class K>
+    void operator()(K) const {
+      parallel_for(backend::OpenMP{}, s.op.n_, SumPoissonCoefficientKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), coefficients});
+    }
+  };
 };
-}  // namespace
 
 template <int Dim, class Real>
 void PoissonOperator<Dim, Real>::apply(const Real* u, Real* y) const {
@@ -363,19 +400,8 @@ void PoissonOperator<Dim, Real>::apply(const Real* u, Real* y) const {
     csr_.apply(u, y);
     return;
   }
-  const SumPoissonRowData<Dim, Real> data{reinterpret_cast<const std::uint8_t*>(bc_.kind.data()),
-                                          bo_.data(),
-                                          laplacian_factor_.data(),
-                                          grad_term_.data(),
-                                          scale_.data(),
-                                          shift_.data(),
-                                          bc_.parent.data(),
-                                          parent_vector_.data(),
-                                          options_.positive_stencil,
-                                          options_.neumann == NeumannForm::linear_extrapolation};
-  const NeighbourView nb = view(ops_.neighbours());
-  visit_weighting(options_.weighting.laplacian,
-                  SumApplyLaunch<Dim, Real>{ops_.positions().data(), nb, Real(1) / ops_.radius(), data, u, y, n_});
+  const SumRows rows{*this};
+  visit_weighting(options_.weighting.laplacian, typename SumRows::Apply{rows, u, y});
 }
 
 template <int Dim, class Real>

@@ -7,8 +7,9 @@
 solves  div(beta grad u) - reaction u = f  with, per boundary point, a Dirichlet value, a
 Neumann value du/dn (outward normal) or a Robin value of du/dn + alpha u. ``rhs[i]`` is f(x_i)
 on interior points and the boundary value on boundary points. The sum Laplacian (the
-default, the thesis's choice for the pressure equation) is applied matrix-free; the other
-variants are assembled. ``matrix()`` returns the same operator as ``scipy.sparse``.
+default, the thesis's choice for the pressure equation) is applied from coefficients kept
+aligned with the neighbour lists (or fully matrix-free, ``storage="matrix_free"``); the other
+variants are assembled into CSR. ``matrix()`` returns the same operator as ``scipy.sparse``.
 """
 
 from __future__ import annotations
@@ -93,6 +94,10 @@ class PoissonProblem:
     lambda_laplacian : lambda_L of (3.19)
     positive_stencil : the §3.6.2 clamp of the sum version (keeps A an M-matrix)
     diagonal_shift : eps_ii of §3.6.2
+    storage : sum version only: ``"stored"`` (default; the interior coefficients are evaluated
+        once, aligned with the neighbour lists, and each product only reads them) or
+        ``"matrix_free"`` (every product re-evaluates them from the cloud, §3.6.1: less memory,
+        more arithmetic — the choice for a GPU or for very large clouds)
     """
 
     def __init__(
@@ -110,10 +115,13 @@ class PoissonProblem:
         lambda_laplacian: float = 1.0,
         positive_stencil: bool = True,
         diagonal_shift: float = 1e-8,
+        storage: str = "stored",
         operators: Operators | None = None,
     ):
         if laplacian not in LAPLACIANS:
             raise ValueError(f"unknown laplacian {laplacian!r}; choose one of: {', '.join(LAPLACIANS)}")
+        if storage not in ("stored", "matrix_free"):
+            raise ValueError(f"storage must be 'stored' or 'matrix_free' (got {storage!r})")
         if neumann not in NEUMANN_FORMS:
             raise ValueError(f"unknown neumann form {neumann!r}; choose one of: {', '.join(NEUMANN_FORMS)}")
         lap_default, grad_default = default_kernels(laplacian)
@@ -154,7 +162,7 @@ class PoissonProblem:
         cls = getattr(_core, f"PoissonProblem{d}{'f' if dt == np.float32 else 'd'}")
         self._impl = cls(
             ops._impl, kind, normal, parent, alpha, beta, beta_gradient, reaction, laplacian, lap_k, grad_k,
-            bool(positive_stencil), float(diagonal_shift), neumann, float(lambda_laplacian),
+            bool(positive_stencil), float(diagonal_shift), neumann, float(lambda_laplacian), storage,
         )
         self.laplacian = laplacian
         self.kind = kind
@@ -196,6 +204,11 @@ class PoissonProblem:
 
         offsets, columns, values = self._impl.assemble()
         return sp.csr_matrix((values, columns, offsets), shape=(self.size, self.size))
+
+    def time_apply(self, assembled: bool = False, repeats: int = 5) -> float:
+        """Median seconds of one product A x timed in C++: matrix-free (default) or with the CSR
+        matrix (assembled once, untimed)."""
+        return float(self._impl.time_apply(bool(assembled), int(repeats)))
 
     def solve(
         self,

@@ -68,7 +68,8 @@ double relative_error(const std::vector<double>& u, const std::vector<double>& e
 
 }  // namespace
 
-TEST(Poisson, MatrixFreeRowsEqualAssembledRows) {
+TEST(Poisson, MatrixFreeAndStoredRowsEqualAssembledRows) {
+  for (auto storage : {PoissonStorage::matrix_free, PoissonStorage::stored})
   for (auto form : {NeumannForm::taylor, NeumannForm::linear_extrapolation}) {
     SquareProblem p = square(20, 0.6, BoundaryCondition::robin);
     p.bc.alpha.assign(p.x.size(), 0.7);
@@ -78,8 +79,9 @@ TEST(Poisson, MatrixFreeRowsEqualAssembledRows) {
     coef.reaction.assign(p.x.size(), 0.3);
     PoissonOptions opt;
     opt.neumann = form;
+    opt.storage = storage;
     const PoissonOperator<2, double> a(*ops, p.bc, coef, opt);
-    ASSERT_TRUE(a.matrix_free());
+    ASSERT_EQ(a.matrix_free(), storage == PoissonStorage::matrix_free);
     const CsrMatrix<double> m = a.assemble();
     std::vector<double> u(p.x.size()), y1(p.x.size()), y2(p.x.size());
     for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::cos(3.0 * p.x[i][0]) + p.x[i][1];

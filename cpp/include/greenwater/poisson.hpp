@@ -38,8 +38,17 @@ enum class NeumannForm : int {
 
 NeumannForm parse_neumann_form(const std::string& name);
 
+/// How the sum-version operator applies its rows.
+enum class PoissonStorage : int {
+  matrix_free = 0,  // every coefficient evaluated on the fly in each product (§3.6.1)
+  stored,           // interior coefficients evaluated once, kept aligned with the neighbour lists
+};
+
+PoissonStorage parse_poisson_storage(const std::string& name);
+
 struct PoissonOptions {
   LaplacianVariant laplacian = LaplacianVariant::sum;
+  PoissonStorage storage = PoissonStorage::stored;
   LaplacianWeighting weighting = default_weighting(LaplacianVariant::sum);
   bool positive_stencil = true;  // §3.6.2, sum version
   double diagonal_shift = 1e-8;  // eps_ii (§3.6.2), relative to the normalised diagonal
@@ -70,7 +79,8 @@ class PoissonOperator {
                   PoissonCoefficients<Dim, Real> coefficients, PoissonOptions options);
 
   Index size() const { return n_; }
-  bool matrix_free() const { return !assembled_; }
+  /// True when products evaluate the coefficients on the fly (sum version, matrix_free storage).
+  bool matrix_free() const { return !assembled_ && coefficients_.empty(); }
   const PoissonOptions& options() const { return options_; }
 
   /// y = A x (matrix-free for the sum version).
@@ -94,6 +104,7 @@ class PoissonOperator {
     std::vector<double> vals;
   };
   Row row(Index i) const;  // the normalised row, diagonal included
+  struct SumRows;          // the launch of the sum-version kernels
   /// Unnormalised interior coefficients a_ij (columns = neighbours of i) and their sum.
   Row interior_coefficients(Index i, double& total) const;
 
@@ -107,6 +118,7 @@ class PoissonOperator {
   std::vector<VecT> m_, p_;               // inversion versions: B^ 1 and B_G t_i; naive: P_i
   std::vector<Real> inv_omega_l_, inv_omega_g_, density_;
   std::vector<Mat<Dim, Real>> b_g_, b_l_;
+  std::vector<Real> coefficients_;  // stored storage: s_i a_ij aligned with the neighbour lists
   bool assembled_ = false;
   CsrMatrix<Real> csr_;
   Index degenerate_ = 0;

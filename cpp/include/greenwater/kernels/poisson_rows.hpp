@@ -20,6 +20,37 @@ struct SumPoissonRowData {
   bool linear_extrapolation;
 };
 
+/// Value of a boundary row (Dirichlet (3.60), or Neumann / Robin through the parent (3.58)).
+template <int Dim, class Real, class K>
+GW_HOST_DEVICE inline Real boundary_row(const SumPoissonRowData<Dim, Real>& d, const Vec<Dim, Real>* x,
+                                        const NeighbourView& nb, Real inv_radius, const Real* u, Index i) {
+  const Real ui = u[i];
+  if (d.kind[i] == 1) return -ui;
+  const Index p = d.parent[i];
+  Real v = u[p] + d.shift[i] * ui;
+  if (d.linear_extrapolation) {  // (3.18): the parent's WLS directional derivative
+    const Vec<Dim, Real> xp = x[p];
+    const Vec<Dim, Real> pv = d.parent_vector[i];
+    const Real up = u[p];
+    for_each_neighbour<Dim, Real>(nb, x, p, xp, [&](Index k, const Vec<Dim, Real>& xpk, Real r) {
+      v += K::w(r * inv_radius) * pv.dot(xpk) * (u[k] - up);
+    });
+  }
+  return v;
+}
+
+/// The interior coefficient of neighbour j (3.57) before the row scale s_i: W_ij (beta_i 2d / S_i c_ij + g_i . x_ij),
+/// c_ij = 1 - min(1, x_ij . B_i o_i) with the positive-stencil clamp.
+template <int Dim, class Real, class K>
+GW_HOST_DEVICE inline Real sum_coefficient(const SumPoissonRowData<Dim, Real>& d, const Vec<Dim, Real>& bo,
+                                           const Vec<Dim, Real>& g, Real lf, const Vec<Dim, Real>& xij, Real r,
+                                           Real inv_radius) {
+  const Real xb = xij.dot(bo);
+  const Real c = Real(1) - (d.positive_stencil && xb > Real(1) ? Real(1) : xb);
+  return K::w(r * inv_radius) * (lf * c + g.dot(xij));
+}
+
+/// y = A u with every coefficient evaluated on the fly (matrix-free, §3.6.1).
 template <int Dim, class Real, class K>
 struct SumPoissonApplyKernel {
   const Vec<Dim, Real>* x;
@@ -30,35 +61,65 @@ struct SumPoissonApplyKernel {
   Real* y;
 
   GW_HOST_DEVICE void operator()(Index i) const {
-    const std::uint8_t kind = d.kind[i];
-    const Real ui = u[i];
-    if (kind == 0) {  // interior, (3.57) with the positive-stencil clamp of §3.6.2
-      const Vec<Dim, Real> xi = x[i];
-      const Vec<Dim, Real> bo = d.bo[i];
-      const Vec<Dim, Real> g = d.grad_term[i];
-      const Real lf = d.laplacian_factor[i];
-      Real acc(0);
-      for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-        const Real xb = xij.dot(bo);
-        const Real c = Real(1) - (d.positive_stencil && xb > Real(1) ? Real(1) : xb);
-        acc += K::w(r * inv_radius) * (lf * c + g.dot(xij)) * (u[j] - ui);
-      });
-      y[i] = d.scale[i] * acc + d.shift[i] * ui;
-    } else if (kind == 1) {  // Dirichlet (3.60)
-      y[i] = -ui;
-    } else {  // Neumann / Robin through the parent (3.58)
-      const Index p = d.parent[i];
-      Real v = u[p] + d.shift[i] * ui;
-      if (d.linear_extrapolation) {  // (3.18): the parent's WLS directional derivative
-        const Vec<Dim, Real> xp = x[p];
-        const Vec<Dim, Real> pv = d.parent_vector[i];
-        const Real up = u[p];
-        for_each_neighbour<Dim, Real>(nb, x, p, xp, [&](Index k, const Vec<Dim, Real>& xpk, Real r) {
-          v += K::w(r * inv_radius) * pv.dot(xpk) * (u[k] - up);
-        });
-      }
-      y[i] = v;
+    if (d.kind[i] != 0) {
+      y[i] = boundary_row<Dim, Real, K>(d, x, nb, inv_radius, u, i);
+      return;
     }
+    const Vec<Dim, Real> xi = x[i];
+    const Vec<Dim, Real> bo = d.bo[i];
+    const Vec<Dim, Real> g = d.grad_term[i];
+    const Real lf = d.laplacian_factor[i];
+    const Real ui = u[i];
+    Real acc(0);
+    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
+      acc += sum_coefficient<Dim, Real, K>(d, bo, g, lf, xij, r, inv_radius) * (u[j] - ui);
+    });
+    y[i] = d.scale[i] * acc + d.shift[i] * ui;
+  }
+};
+
+/// Writes the interior coefficients (3.57) into an array aligned with the neighbour lists.
+template <int Dim, class Real, class K>
+struct SumPoissonCoefficientKernel {
+  const Vec<Dim, Real>* x;
+  NeighbourView nb;
+  Real inv_radius;
+  SumPoissonRowData<Dim, Real> d;
+  Real* coefficients;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    const Vec<Dim, Real> xi = x[i];
+    const bool interior = d.kind[i] == 0;
+    const Vec<Dim, Real> bo = d.bo[i];
+    const Vec<Dim, Real> g = d.grad_term[i];
+    const Real lf = d.laplacian_factor[i];
+    Index e = nb.offsets[i];
+    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index, const Vec<Dim, Real>& xij, Real r) {
+      coefficients[e++] = interior ? d.scale[i] * sum_coefficient<Dim, Real, K>(d, bo, g, lf, xij, r, inv_radius) : Real(0);
+    });
+  }
+};
+
+/// y = A u from stored interior coefficients: no weight evaluation in the product.
+template <int Dim, class Real, class K>
+struct SumPoissonStoredApplyKernel {
+  const Vec<Dim, Real>* x;
+  NeighbourView nb;
+  Real inv_radius;
+  SumPoissonRowData<Dim, Real> d;
+  const Real* coefficients;
+  const Real* u;
+  Real* y;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    if (d.kind[i] != 0) {
+      y[i] = boundary_row<Dim, Real, K>(d, x, nb, inv_radius, u, i);
+      return;
+    }
+    const Real ui = u[i];
+    Real acc(0);
+    for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) acc += coefficients[e] * (u[nb.indices[e]] - ui);
+    y[i] = acc + d.shift[i] * ui;
   }
 };
 
