@@ -1,7 +1,9 @@
 """The ``greenwater`` command line.
 
     greenwater study laplacians [--output DIR] [--quick]   thesis §5.1.1 convergence study and charts
+    greenwater study bvp [--output DIR] [--quick]          thesis §5.1.2 boundary value problems and charts
     greenwater bench operators [--sizes ...]               neighbour search and operator throughput
+    greenwater bench poisson [--sizes ...]                 BVP operator products and Krylov time-to-solution
     greenwater info                                        version, backends, threads
 """
 
@@ -14,23 +16,31 @@ import sys
 
 def _study(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="greenwater study", description="Run a verification study.")
-    p.add_argument("name", choices=["laplacians"], help="which study")
+    p.add_argument("name", choices=["laplacians", "bvp"], help="which study")
     args, rest = p.parse_known_args(argv)
     if args.name == "laplacians":
         from greenwater.studies import laplacian_convergence
 
         return laplacian_convergence.main(rest)
+    if args.name == "bvp":
+        from greenwater.studies import boundary_value_problems
+
+        return boundary_value_problems.main(rest)
     return 2
 
 
 def _bench(argv: list[str]) -> int:
     p = argparse.ArgumentParser(prog="greenwater bench", description="Run a benchmark.")
-    p.add_argument("name", choices=["operators"], help="which benchmark")
+    p.add_argument("name", choices=["operators", "poisson"], help="which benchmark")
     args, rest = p.parse_known_args(argv)
     if args.name == "operators":
         from greenwater.benchmarks import operators
 
         return operators.main(rest)
+    if args.name == "poisson":
+        from greenwater.benchmarks import poisson
+
+        return poisson.main(rest)
     return 2
 
 

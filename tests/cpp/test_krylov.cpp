@@ -95,6 +95,34 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, KrylovMethods,
                                            krylov::Method::tfqmr, krylov::Method::qmrcgstab),
                          [](const ::testing::TestParamInfo<krylov::Method>& info) { return method_name(info.param); });
 
+// Dirichlet rows (identity) with a right-hand side only there: Jacobi-preconditioned Lanczos
+// methods break down in the first step (r0 . r = 0) and must restart, not fail.
+TEST(Krylov, LanczosBreakdownRestarts) {
+  CsrMatrix<double> a = convection_diffusion(12, 5.0, 3.0);
+  const Index n = a.rows;
+  // make the first and last rows Dirichlet: -u = -g
+  for (Index row : {Index(0), n - 1}) {
+    for (Index k = a.offsets[row]; k < a.offsets[row + 1]; ++k) a.values[k] = a.columns[k] == row ? -1.0 : 0.0;
+  }
+  std::vector<double> b(n, 0.0), x(n, 0.0);
+  b[0] = -1.0;
+  b[n - 1] = -2.0;
+  const krylov::JacobiPreconditioner<double> jacobi(a);
+  int broke = 0;
+  for (auto m : {krylov::Method::bicgstab, krylov::Method::tfqmr, krylov::Method::qmrcgstab}) {
+    std::fill(x.begin(), x.end(), 0.0);
+    krylov::Control c;
+    c.tolerance = 1e-10;
+    broke += krylov::solve_once(m, a, jacobi, b.data(), x.data(), c).status == krylov::Status::breakdown;
+    std::fill(x.begin(), x.end(), 0.0);
+    const krylov::Result r = krylov::solve(m, a, jacobi, b.data(), x.data(), c);
+    EXPECT_TRUE(r.converged()) << method_name(m) << ": " << krylov::status_name(r.status) << " " << r.message;
+    EXPECT_NEAR(x[0], 1.0, 1e-8);
+    EXPECT_NEAR(x[n - 1], 2.0, 1e-8);
+  }
+  EXPECT_GT(broke, 0);  // the set-up does provoke the breakdown
+}
+
 TEST(Krylov, ConjugateGradientsReportIndefiniteOperators) {
   CsrMatrix<double> a;  // diag(1, -1): symmetric indefinite
   a.rows = 2;
