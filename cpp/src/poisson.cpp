@@ -165,6 +165,7 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   scale_.assign(n, Real(1));
   diag_.assign(n, Real(-1));
   parent_vector_.assign(n, Vec<Dim, Real>::Zero());
+  parent_coefficient_.assign(n, Real(1));
   std::vector<Real> shift(n, Real(0));
   const double eps = options_.diagonal_shift;
   for (Index i = 0; i < n_; ++i) {
@@ -210,6 +211,9 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
         parent_vector_[i] = (b_l_[p] * bc_.normal[i]) * Real(0.5 * d * double(inv_omega_l_[p]));
       } else {
         shift[i] = Real(-(1.0 + a * d + eps));
+        if (options_.neumann == NeumannForm::taylor)  // the kappa u_p / beta_p part of lap(u)_p in (3.59)
+          parent_coefficient_[i] =
+              Real(1.0 - options_.lambda_laplacian * 0.5 * d * d * double(reaction_[p]) / double(beta_[p]));
       }
     }
   }
@@ -248,7 +252,7 @@ typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::row(Index i
   if (kind != BoundaryCondition::interior) {
     const Index p = bc_.parent[i];
     out.cols = {p, i};
-    out.vals = {1.0, double(shift_[i])};
+    out.vals = {double(parent_coefficient_[i]), double(shift_[i])};
     if (options_.neumann == NeumannForm::linear_extrapolation) {
       double sum = 0;
       for (Index e = nb.offsets[p]; e < nb.offsets[p + 1]; ++e) {
@@ -364,6 +368,7 @@ struct PoissonOperator<Dim, Real>::SumRows {
             op.shift_.data(),
             op.bc_.parent.data(),
             op.parent_vector_.data(),
+            op.parent_coefficient_.data(),
             op.options_.positive_stencil,
             op.options_.neumann == NeumannForm::linear_extrapolation};
   }

@@ -135,7 +135,9 @@ TEST(Poisson, SingularSystemsAreDetected) {
 }
 
 TEST(Poisson, QuadraticSolutionsAreExactOnRegularGrids) {
-  // u = x^2 + 0.5 y: lap u = 2, du/dn = 0 on the left edge (n = -x), u_nn = lap u there.
+  // u = x^2 + 0.5 y: lap u = 2, du/dn = 0 on the left edge (n = -x), u_nn = lap u there;
+  // with a reaction term, lap u - kappa u = 2 - kappa u (the Taylor row must account for it).
+  for (double kappa : {0.0, 25.0})
   for (auto variant : {LaplacianVariant::sum, LaplacianVariant::naive, LaplacianVariant::basic_inverse,
                        LaplacianVariant::full_inverse}) {
     for (auto left : {BoundaryCondition::dirichlet, BoundaryCondition::neumann}) {
@@ -147,17 +149,19 @@ TEST(Poisson, QuadraticSolutionsAreExactOnRegularGrids) {
         opt.weighting = default_weighting(variant);
         opt.neumann = form;
         opt.diagonal_shift = 0.0;
-        const PoissonOperator<2, double> a(*ops, p.bc, {}, opt);
+        PoissonCoefficients<2, double> coef;
+        coef.reaction.assign(p.x.size(), kappa);
+        const PoissonOperator<2, double> a(*ops, p.bc, coef, opt);
         std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
         for (std::size_t i = 0; i < p.x.size(); ++i) {
           exact[i] = p.x[i][0] * p.x[i][0] + 0.5 * p.x[i][1];
-          values[i] = p.bc.kind[i] == BoundaryCondition::interior    ? 2.0
+          values[i] = p.bc.kind[i] == BoundaryCondition::interior    ? 2.0 - kappa * exact[i]
                       : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i]
                                                                      : 0.0;
         }
         const krylov::Result r = solve(a, u, values);
         ASSERT_TRUE(r.converged()) << r.message;
-        EXPECT_LT(relative_error(u, exact), 1e-9) << laplacian_name(variant) << " left=" << int(left);
+        EXPECT_LT(relative_error(u, exact), 1e-9) << laplacian_name(variant) << " left=" << int(left) << " kappa=" << kappa;
       }
     }
   }

@@ -9,8 +9,10 @@
 //             Sum version: positive-stencil clamp 1 - min(1, x_ij . B_i o_i) (§3.6.2).
 //   Dirichlet (3.53), (3.60): -u_b = -g.
 //   Neumann   (3.17), (3.58): through the parent interior point p along the normal,
-//             u_p - u_b - eps u_b = -d q  (+ lambda_L d^2 / 2 f_p / beta_p with the Taylor
-//             correction (3.19), (3.59)); or the linear extrapolation (3.18), which also
+//             u_p - u_b - eps u_b = -d q  (+ lambda_L d^2 / 2 lap(u)_p with the Taylor
+//             correction (3.19), (3.59), lap(u)_p = (f_p + kappa_p u_p) / beta_p: the reaction
+//             part enters the row, the grad(beta) . grad(u) part is neglected); or the
+//             linear extrapolation (3.18), which also
 //             involves the WLS gradient at p. d = ||x_b - x_p||, normals point out of the domain.
 //   Robin:    the Neumann row of du/dn plus alpha u_b = g.
 // The sum version is applied matrix-free (rows evaluated on the fly from the cloud); the
@@ -112,7 +114,7 @@ class PoissonOperator {
   Index n_;
   PoissonBoundary<Dim, Real> bc_;
   PoissonOptions options_;
-  std::vector<Real> beta_, reaction_, scale_, shift_, diag_, laplacian_factor_;
+  std::vector<Real> beta_, reaction_, scale_, shift_, diag_, laplacian_factor_, parent_coefficient_;
   std::vector<VecT> bo_, grad_term_, parent_vector_;
   std::vector<Mat<Dim, Real>> cb_;        // full inversion: C_i B_i of (3.38)
   std::vector<VecT> m_, p_;               // inversion versions: B^ 1 and B_G t_i; naive: P_i

@@ -16,6 +16,7 @@ struct SumPoissonRowData {
   const Real* shift;                   // interior: -(s kappa + eps); boundary: the u_b coefficient
   const Index* parent;
   const Vec<Dim, Real>* parent_vector; // linear extrapolation: (d/2) B_p n_b / omega_p, else zero
+  const Real* parent_coefficient;      // coefficient of u_p in a Neumann / Robin row (1, or the Taylor reaction term)
   bool positive_stencil;
   bool linear_extrapolation;
 };
@@ -27,7 +28,7 @@ GW_HOST_DEVICE inline Real boundary_row(const SumPoissonRowData<Dim, Real>& d, c
   const Real ui = u[i];
   if (d.kind[i] == 1) return -ui;
   const Index p = d.parent[i];
-  Real v = u[p] + d.shift[i] * ui;
+  Real v = d.parent_coefficient[i] * u[p] + d.shift[i] * ui;
   if (d.linear_extrapolation) {  // (3.18): the parent's WLS directional derivative
     const Vec<Dim, Real> xp = x[p];
     const Vec<Dim, Real> pv = d.parent_vector[i];
