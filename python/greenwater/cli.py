@@ -15,7 +15,7 @@ import sys
 
 
 def _study(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="greenwater study", description="Run a verification study.")
+    p = argparse.ArgumentParser(prog="greenwater study", description="Run a verification study.", add_help=False)
     p.add_argument("name", choices=["laplacians", "bvp"], help="which study")
     args, rest = p.parse_known_args(argv)
     if args.name == "laplacians":
@@ -30,7 +30,7 @@ def _study(argv: list[str]) -> int:
 
 
 def _bench(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="greenwater bench", description="Run a benchmark.")
+    p = argparse.ArgumentParser(prog="greenwater bench", description="Run a benchmark.", add_help=False)
     p.add_argument("name", choices=["operators", "poisson"], help="which benchmark")
     args, rest = p.parse_known_args(argv)
     if args.name == "operators":
