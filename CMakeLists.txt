@@ -21,12 +21,17 @@ option(GREENWATER_NATIVE "Optimise for the building machine's CPU (-march=native
 set(GREENWATER_ENABLE_CUDA "AUTO" CACHE STRING "Build the CUDA backend: ON, OFF or AUTO (when nvcc is found)")
 set_property(CACHE GREENWATER_ENABLE_CUDA PROPERTY STRINGS AUTO ON OFF)
 set(GREENWATER_CUDA_ARCHITECTURES "90" CACHE STRING "CUDA architectures to compile for (90 = H100/H200)")
+set(GREENWATER_ENABLE_EMBREE "AUTO" CACHE STRING "Offer Intel Embree (3 or 4) for 3D closest-point queries: ON, OFF or AUTO (when found)")
+set_property(CACHE GREENWATER_ENABLE_EMBREE PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 include(cmake/greenwater_dependencies.cmake)
 
 # ---- the C++ library greenwater::core -------------------------------------------------------
 add_library(greenwater_core STATIC
+  cpp/src/bvh.cpp
+  cpp/src/flood_fill.cpp
+  cpp/src/geometry.cpp
   cpp/src/memory_bandwidth.cpp
   cpp/src/morton.cpp
   cpp/src/neighbour_search.cpp
@@ -44,6 +49,14 @@ target_compile_features(greenwater_core PUBLIC cxx_std_17)
 target_compile_options(greenwater_core PRIVATE $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<CXX_COMPILER_ID:GNU,Clang>>:-Wall -Wextra>)
 if(GREENWATER_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(greenwater_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
+
+# ---- Embree point queries (optional): another engine for closest_points, chosen at run time ----
+if(GREENWATER_WITH_EMBREE)
+  target_sources(greenwater_core PRIVATE cpp/src/embree_scene.cpp)
+  target_compile_definitions(greenwater_core PUBLIC GREENWATER_HAVE_EMBREE
+    PRIVATE GREENWATER_EMBREE_VERSION=${GREENWATER_EMBREE_VERSION})
+  target_link_libraries(greenwater_core PRIVATE embree)
 endif()
 
 # ---- the CUDA backend (optional): the same kernels, compiled by nvcc into the same library ----
@@ -82,6 +95,8 @@ if(NOT SKBUILD)
   install(DIRECTORY cpp/include/greenwater DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT greenwaterTargets NAMESPACE greenwater:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
   set(GREENWATER_CONFIG_WITH_CUDA ${GREENWATER_WITH_CUDA})
+  set(GREENWATER_CONFIG_WITH_EMBREE ${GREENWATER_WITH_EMBREE})
+  set(GREENWATER_CONFIG_EMBREE_VERSION ${GREENWATER_EMBREE_VERSION})
   configure_package_config_file(cmake/greenwaterConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfigVersion.cmake

@@ -1,4 +1,4 @@
-# Dependencies of greenwater: OpenMP (required), Eigen 3 (required), CUDA (optional).
+# Dependencies of greenwater: OpenMP (required), Eigen 3 (required), CUDA and Embree (optional).
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 
@@ -33,3 +33,24 @@ if(GREENWATER_ENABLE_CUDA STREQUAL "AUTO" OR GREENWATER_ENABLE_CUDA)
   endif()
 endif()
 message(STATUS "greenwater: CUDA backend ${GREENWATER_WITH_CUDA}")
+
+# Embree: Debian's libembree-dev (Embree 3) or an Embree 4 install; 3D closest points only.
+set(GREENWATER_WITH_EMBREE OFF)
+set(GREENWATER_EMBREE_VERSION "")
+if(GREENWATER_ENABLE_EMBREE STREQUAL "AUTO" OR GREENWATER_ENABLE_EMBREE)
+  find_package(embree 4 CONFIG QUIET)
+  if(NOT embree_FOUND)
+    find_package(embree 3 CONFIG QUIET)
+  endif()
+  if(embree_FOUND)
+    set(GREENWATER_WITH_EMBREE ON)
+    set(GREENWATER_EMBREE_VERSION ${embree_VERSION_MAJOR})
+  elseif(NOT GREENWATER_ENABLE_EMBREE STREQUAL "AUTO")
+    message(FATAL_ERROR "GREENWATER_ENABLE_EMBREE=ON but Embree 3 or 4 was not found (Debian: apt-get install libembree-dev; or set embree_DIR)")
+  endif()
+endif()
+if(GREENWATER_WITH_EMBREE)
+  message(STATUS "greenwater: Embree ${embree_VERSION} from ${embree_DIR}")
+else()
+  message(STATUS "greenwater: Embree OFF")
+endif()

@@ -3,7 +3,8 @@
 # Idempotent: skips apt-get when everything is already there.
 set -euo pipefail
 
-packages=(build-essential cmake ninja-build libeigen3-dev libgtest-dev)
+# libembree-dev is optional (an alternative engine for 3D closest points); the build uses it when present.
+packages=(build-essential cmake ninja-build libeigen3-dev libgtest-dev libembree-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(greenwater_tests
+  test_flood_fill.cpp
+  test_geometry.cpp
   test_neighbour_search.cpp
   test_krylov.cpp
   test_operators.cpp
