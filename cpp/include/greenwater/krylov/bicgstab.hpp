@@ -22,14 +22,7 @@ Result bicgstab(const Op& a, const Pre& m, const Real* b, Real* x, const Control
     if (negligible(rho_new, scale)) return mon.finish(Status::breakdown, x, "rho = (r0, r) vanished");
     const double beta = (rho_new / rho) * (alpha / omega);
     rho = rho_new;
-    // p = r + beta (p - omega v)
-    {
-      Real* pp = p.data();
-      const Real* rp = r.data();
-      const Real* vp = v.data();
-      const Real bt = Real(beta), om = Real(omega);
-      parallel_for(backend::OpenMP{}, n, [=](Index i) { pp[i] = rp[i] + bt * (pp[i] - om * vp[i]); });
-    }
+    bicg_direction(n, r.data(), v.data(), beta, omega, p.data());
     m.apply(p.data(), ph.data());
     apply_counted(a, ph.data(), v.data(), res);
     const double r0v = dot(n, r0.data(), v.data());

@@ -91,6 +91,13 @@ void axpby(Index n, double a, const Real* x, double b, Real* y) {
   parallel_for(backend::OpenMP{}, n, [=](Index i) { y[i] = ar * x[i] + br * y[i]; });
 }
 
+/// p = r + beta (p - omega v): the search direction of BiCGStab and QMRCGStab.
+template <class Real>
+void bicg_direction(Index n, const Real* r, const Real* v, double beta, double omega, Real* p) {
+  const Real bt = Real(beta), om = Real(omega);
+  parallel_for(backend::OpenMP{}, n, [=](Index i) { p[i] = r[i] + bt * (p[i] - om * v[i]); });
+}
+
 template <class Real>
 void copy(Index n, const Real* x, Real* y) {
   parallel_for(backend::OpenMP{}, n, [=](Index i) { y[i] = x[i]; });
