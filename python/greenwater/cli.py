@@ -14,39 +14,32 @@ import json
 import sys
 
 
-def _study(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="greenwater study", description="Run a verification study.", add_help=False)
-    p.add_argument("name", choices=["laplacians", "bvp"], help="which study")
+# command -> (description, {name: module whose main(argv) runs it})
+_COMMANDS = {
+    "study": ("Run a verification study.", {
+        "laplacians": "greenwater.studies.laplacian_convergence",
+        "bvp": "greenwater.studies.boundary_value_problems",
+    }),
+    "bench": ("Run a benchmark.", {
+        "operators": "greenwater.benchmarks.operators",
+        "poisson": "greenwater.benchmarks.poisson",
+    }),
+}
+
+
+def _run(command: str, argv: list[str]) -> int:
+    """Dispatches ``greenwater COMMAND NAME [options]`` to NAME's module; options (and --help) go to it."""
+    import importlib
+
+    description, modules = _COMMANDS[command]
+    p = argparse.ArgumentParser(prog=f"greenwater {command}", description=description, add_help=False)
+    p.add_argument("name", choices=sorted(modules), help=f"which {command}")
     args, rest = p.parse_known_args(argv)
-    if args.name == "laplacians":
-        from greenwater.studies import laplacian_convergence
-
-        return laplacian_convergence.main(rest)
-    if args.name == "bvp":
-        from greenwater.studies import boundary_value_problems
-
-        return boundary_value_problems.main(rest)
-    return 2
-
-
-def _bench(argv: list[str]) -> int:
-    p = argparse.ArgumentParser(prog="greenwater bench", description="Run a benchmark.", add_help=False)
-    p.add_argument("name", choices=["operators", "poisson"], help="which benchmark")
-    args, rest = p.parse_known_args(argv)
-    if args.name == "operators":
-        from greenwater.benchmarks import operators
-
-        return operators.main(rest)
-    if args.name == "poisson":
-        from greenwater.benchmarks import poisson
-
-        return poisson.main(rest)
-    return 2
+    return importlib.import_module(modules[args.name]).main(rest)
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
-    commands = {"study": _study, "bench": _bench}
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv else 2
@@ -55,10 +48,10 @@ def main(argv: list[str] | None = None) -> int:
 
         print(json.dumps(greenwater.build_info(), indent=2))
         return 0
-    if argv[0] not in commands:
-        print(f"greenwater: unknown command {argv[0]!r}; choose one of: {', '.join(commands)}, info", file=sys.stderr)
+    if argv[0] not in _COMMANDS:
+        print(f"greenwater: unknown command {argv[0]!r}; choose one of: {', '.join(_COMMANDS)}, info", file=sys.stderr)
         return 2
-    return commands[argv[0]](argv[1:])
+    return _run(argv[0], argv[1:])
 
 
 if __name__ == "__main__":
