@@ -49,15 +49,20 @@ struct PointCloud {
   void reorder(const std::vector<Index>& order) {
     if (static_cast<Index>(order.size()) != size())
       throw std::invalid_argument("PointCloud::reorder: permutation has the wrong length");
-    permute(position, order);
-    permute(velocity, order);
-    permute(acceleration, order);
-    permute(acceleration_previous, order);
-    permute(pressure, order);
-    permute(kind, order);
-    permute(patch, order);
-    permute(normal, order);
-    permute(parent, order);
+    reorder_subset(order);
+  }
+
+  /// Keeps the points `keep` (indices into the cloud), in that order: new point k is old keep[k].
+  void reorder_subset(const std::vector<Index>& keep) {
+    permute(position, keep);
+    permute(velocity, keep);
+    permute(acceleration, keep);
+    permute(acceleration_previous, keep);
+    permute(pressure, keep);
+    permute(kind, keep);
+    permute(patch, keep);
+    permute(normal, keep);
+    permute(parent, keep);
   }
 
  private:

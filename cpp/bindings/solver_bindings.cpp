@@ -1,0 +1,284 @@
+// Bindings of the geometry (patches, flood fill) and the flow solver as _core.Patch{2,3}{f,d},
+// _core.flood_fill{2,3}{f,d} and _core.FluidSolver{2,3}{f,d}. The Python layer
+// (python/greenwater/simulation.py, geometry.py) validates the case and builds these.
+#include <pybind11/stl.h>
+
+#include "greenwater/flood_fill.hpp"
+#include "greenwater/geometry.hpp"
+#include "greenwater/solver/fluid_solver.hpp"
+#include "numpy_views.hpp"
+
+namespace gw::bindings {
+
+namespace {
+
+template <int Dim, class Real>
+std::vector<Vec<Dim, Real>> points_of(const py::array& a, const char* what) {
+  py::array_t<Real, py::array::c_style | py::array::forcecast> arr(a);
+  if (arr.ndim() != 2 || arr.shape(1) != Dim)
+    throw py::value_error(std::string(what) + " must have shape (N, " + std::to_string(Dim) + ")");
+  std::vector<Vec<Dim, Real>> out(static_cast<std::size_t>(arr.shape(0)));
+  std::memcpy(static_cast<void*>(out.data()), arr.data(), out.size() * sizeof(Vec<Dim, Real>));
+  return out;
+}
+
+template <int Dim, class Real>
+py::array_t<Real> array_of(const std::vector<Vec<Dim, Real>>& v, Index n) {
+  py::array_t<Real> a({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(Dim)});
+  std::memcpy(a.mutable_data(), v.data(), static_cast<std::size_t>(n) * sizeof(Vec<Dim, Real>));
+  return a;
+}
+
+template <class T>
+py::array_t<T> array_of(const std::vector<T>& v) {
+  return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
+}
+
+PatchType patch_type(const std::string& t) {
+  if (t == "solid") return PatchType::solid;
+  if (t == "free_surface") return PatchType::free_surface;
+  throw py::value_error("patch type must be 'solid' or 'free_surface', got '" + t + "'");
+}
+
+template <class T>
+T get(const py::dict& d, const char* key, T fallback) {
+  return d.contains(key) ? d[key].cast<T>() : fallback;
+}
+
+SolverSettings settings_of(const py::dict& d) {
+  SolverSettings s;
+  static const char* known[] = {"spacing", "compact_radius", "density", "viscosity", "gravity", "velocity_scheme",
+                                "position_order", "fixed_time_step", "time_step", "cfl", "min_distance",
+                                "max_time_step", "initial_time_step", "max_growth", "solver", "max_iterations",
+                                "max_error", "jacobi", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
+                                "lambda_b", "free_surface_threshold", "scan_radius", "projection_distance",
+                                "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
+                                "pbd_relaxation", "pbd_velocity_update", "domain_lo", "domain_hi"};
+  for (auto item : d) {
+    const std::string k = py::str(item.first);
+    if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
+      throw py::key_error("unknown solver setting '" + k + "'");
+  }
+  s.spacing = get(d, "spacing", s.spacing);
+  s.compact_radius = get(d, "compact_radius", s.compact_radius);
+  s.density = get(d, "density", s.density);
+  s.viscosity = get(d, "viscosity", s.viscosity);
+  if (d.contains("gravity")) {
+    const auto g = d["gravity"].cast<std::vector<double>>();
+    for (std::size_t a = 0; a < g.size() && a < 3; ++a) s.gravity[a] = g[a];
+    for (std::size_t a = g.size(); a < 3; ++a) s.gravity[a] = 0;
+  }
+  s.velocity_scheme = static_cast<VelocityScheme>(get(d, "velocity_scheme", static_cast<int>(s.velocity_scheme)));
+  s.position_order = get(d, "position_order", s.position_order);
+  s.fixed_time_step = get(d, "fixed_time_step", s.fixed_time_step);
+  s.time_step = get(d, "time_step", s.time_step);
+  s.cfl = get(d, "cfl", s.cfl);
+  s.min_distance = get(d, "min_distance", s.min_distance);
+  s.max_time_step = get(d, "max_time_step", s.max_time_step);
+  s.initial_time_step = get(d, "initial_time_step", s.initial_time_step);
+  s.max_growth = get(d, "max_growth", s.max_growth);
+  s.solver = get(d, "solver", s.solver);
+  s.max_iterations = get(d, "max_iterations", s.max_iterations);
+  s.max_error = get(d, "max_error", s.max_error);
+  s.jacobi = get(d, "jacobi", s.jacobi);
+  s.diagonal_shift = get(d, "diagonal_shift", s.diagonal_shift);
+  s.lambda_laplacian = get(d, "lambda_laplacian", s.lambda_laplacian);
+  s.lambda_c = get(d, "lambda_c", s.lambda_c);
+  s.c_min = get(d, "c_min", s.c_min);
+  s.lambda_b = get(d, "lambda_b", s.lambda_b);
+  s.free_surface_threshold = get(d, "free_surface_threshold", s.free_surface_threshold);
+  s.scan_radius = get(d, "scan_radius", s.scan_radius);
+  s.projection_distance = get(d, "projection_distance", s.projection_distance);
+  s.merge_distance = get(d, "merge_distance", s.merge_distance);
+  s.wall_clearance = get(d, "wall_clearance", s.wall_clearance);
+  s.pbd_iterations = get(d, "pbd_iterations", s.pbd_iterations);
+  s.pbd_radius = get(d, "pbd_radius", s.pbd_radius);
+  s.compression = get(d, "compression", s.compression);
+  s.pbd_relaxation = get(d, "pbd_relaxation", s.pbd_relaxation);
+  s.pbd_velocity_update = get(d, "pbd_velocity_update", s.pbd_velocity_update);
+  if (d.contains("domain_lo") && d.contains("domain_hi") && !d["domain_lo"].is_none()) {
+    const auto lo = d["domain_lo"].cast<std::vector<double>>();
+    const auto hi = d["domain_hi"].cast<std::vector<double>>();
+    s.has_domain = true;
+    for (std::size_t a = 0; a < lo.size() && a < 3; ++a) s.domain_lo[a] = lo[a];
+    for (std::size_t a = 0; a < hi.size() && a < 3; ++a) s.domain_hi[a] = hi[a];
+  }
+  return s;
+}
+
+template <int Dim, class Real>
+void bind(py::module_& m, const std::string& suffix) {
+  using P = Patch<Dim, Real>;
+  using V = Vec<Dim, Real>;
+  using S = FluidSolver<Dim, Real>;
+
+  py::class_<P>(m, ("Patch" + suffix).c_str())
+      .def(py::init([](const std::string& name, const std::string& type, const py::array& vertices,
+                       const py::array& primitives) {
+             auto v = points_of<Dim, Real>(vertices, "vertices");
+             py::array_t<Index, py::array::c_style | py::array::forcecast> pr(primitives);
+             if (pr.ndim() != 2 || pr.shape(1) != Dim)
+               throw py::value_error("primitives must have shape (M, " + std::to_string(Dim) + ")");
+             std::vector<Simplex<Dim>> s(static_cast<std::size_t>(pr.shape(0)));
+             for (py::ssize_t k = 0; k < pr.shape(0); ++k)
+               for (int a = 0; a < Dim; ++a) s[static_cast<std::size_t>(k)][a] = pr.at(k, a);
+             return P(name, patch_type(type), std::move(v), std::move(s));
+           }),
+           py::arg("name"), py::arg("type"), py::arg("vertices"), py::arg("primitives"))
+      .def_property_readonly("name", &P::name)
+      .def_property_readonly("type", [](const P& p) { return std::string(to_string(p.type())); })
+      .def_property_readonly("size", &P::size)
+      .def_property_readonly("closed", &P::closed)
+      .def("flip", &P::flip)
+      .def("set_transform",
+           [](P& p, const py::array& rotation, const py::array& translation) {
+             py::array_t<Real, py::array::c_style | py::array::forcecast> r(rotation), t(translation);
+             if (r.ndim() != 2 || r.shape(0) != Dim || r.shape(1) != Dim || t.ndim() != 1 || t.shape(0) != Dim)
+               throw py::value_error("rotation must be (d, d) and translation (d,)");
+             RigidTransform<Dim, Real> tr;
+             for (int a = 0; a < Dim; ++a) {
+               tr.translation[a] = t.at(a);
+               for (int b = 0; b < Dim; ++b) tr.rotation(a, b) = r.at(a, b);
+             }
+             p.set_transform(tr);
+           })
+      .def(
+          "closest_points",
+          [](const P& p, const py::array& x, double max_distance, const std::string& engine) {
+            auto q = points_of<Dim, Real>(x, "x");
+            const Index n = static_cast<Index>(q.size());
+            std::vector<ClosestPoint<Dim, Real>> c(q.size());
+            ClosestPointEngine e = engine == "embree" ? ClosestPointEngine::embree
+                                   : engine == "portable" ? ClosestPointEngine::portable
+                                                          : ClosestPointEngine::automatic;
+            {
+              py::gil_scoped_release release;
+              closest_points(p, Span<const V>{q.data(), n}, Span<ClosestPoint<Dim, Real>>{c.data(), n}, Real(max_distance), e);
+            }
+            std::vector<V> pt(q.size()), nr(q.size());
+            std::vector<Real> dist(q.size()), sd(q.size());
+            std::vector<Index> prim(q.size());
+            for (std::size_t i = 0; i < q.size(); ++i) {
+              pt[i] = c[i].point;
+              nr[i] = c[i].normal;
+              dist[i] = c[i].distance;
+              sd[i] = c[i].signed_distance;
+              prim[i] = c[i].primitive;
+            }
+            return py::make_tuple(array_of<Dim, Real>(pt, n), array_of<Dim, Real>(nr, n), array_of(dist), array_of(sd),
+                                  array_of(prim));
+          },
+          py::arg("x"), py::arg("max_distance") = std::numeric_limits<double>::infinity(),
+          py::arg("engine") = "automatic")
+      .def("inside", [](const P& p, const py::array& x) {
+        auto q = points_of<Dim, Real>(x, "x");
+        std::vector<std::uint8_t> r(q.size());
+        for (std::size_t i = 0; i < q.size(); ++i) r[i] = inside(p, q[i]);
+        return array_of(r);
+      });
+
+  m.def(("flood_fill" + suffix).c_str(),
+        [](const std::vector<P>& patches, double spacing, const py::array& lo, const py::array& hi,
+           const py::array& flood_points) {
+          FloodFillSettings<Dim, Real> s;
+          s.spacing = Real(spacing);
+          const auto l = points_of<Dim, Real>(lo.attr("reshape")(1, Dim), "lo");
+          const auto h = points_of<Dim, Real>(hi.attr("reshape")(1, Dim), "hi");
+          s.lo = l[0];
+          s.hi = h[0];
+          s.flood_points = points_of<Dim, Real>(flood_points, "flood_points");
+          FloodFillResult<Dim, Real> r;
+          {
+            py::gil_scoped_release release;
+            r = flood_fill<Dim, Real>(Span<const P>{patches.data(), static_cast<Index>(patches.size())}, s);
+          }
+          return py::make_tuple(array_of<Dim, Real>(r.points, static_cast<Index>(r.points.size())),
+                                array_of(r.region_offsets), array_of(r.region_of_flood_point));
+        },
+        py::arg("patches"), py::arg("spacing"), py::arg("lo"), py::arg("hi"), py::arg("flood_points"));
+
+  py::class_<S>(m, ("FluidSolver" + suffix).c_str())
+      .def(py::init([](const py::dict& settings, const std::vector<P>& patches, const std::vector<py::tuple>& walls,
+                       const py::array& points, const py::array& initial_velocity) {
+             std::vector<WallCondition<Dim, Real>> w;
+             for (const auto& t : walls) {
+               WallCondition<Dim, Real> c;
+               c.free_slip = t[0].cast<bool>();
+               const auto v = t[1].cast<std::vector<double>>();
+               for (int a = 0; a < Dim && a < static_cast<int>(v.size()); ++a) c.surface_velocity[a] = Real(v[a]);
+               w.push_back(c);
+             }
+             const auto iv = points_of<Dim, Real>(initial_velocity.attr("reshape")(1, Dim), "initial_velocity");
+             return std::make_unique<S>(settings_of(settings), patches, std::move(w), points_of<Dim, Real>(points, "points"),
+                                        iv[0]);
+           }),
+           py::arg("settings"), py::arg("patches"), py::arg("walls"), py::arg("points"), py::arg("initial_velocity"))
+      .def("step",
+           [](S& s) {
+             StepReport r;
+             {
+               py::gil_scoped_release release;
+               r = s.step();
+             }
+             py::dict d;
+             d["time"] = r.time;
+             d["dt"] = r.dt;
+             d["fluid_points"] = r.fluid_points;
+             d["boundary_points"] = r.boundary_points;
+             d["free_surface_points"] = r.free_surface_points;
+             d["iterations"] = r.iterations;
+             d["residual"] = r.residual;
+             d["solver_status"] = r.solver_status;
+             d["singular"] = r.singular;
+             d["removed"] = r.removed;
+             d["volume"] = r.volume;
+             d["kinetic_energy"] = r.kinetic_energy;
+             d["max_speed"] = r.max_speed;
+             d["max_divergence"] = r.max_divergence;
+             return d;
+           })
+      .def_property_readonly("time", &S::time)
+      .def_property_readonly("steps", &S::steps)
+      .def_property_readonly("fluid_size", &S::fluid_size)
+      .def_property_readonly("total_removed", &S::total_removed)
+      .def_property_readonly("rest_density", &S::rest_density)
+      .def_property_readonly("wall_weight", &S::wall_weight)
+      .def("fluid_volume", &S::fluid_volume)
+      .def("kinetic_energy", &S::kinetic_energy)
+      .def("state",
+           [](const S& s) {
+             // copies of the last step's fluid and boundary points (fluid first)
+             const auto& c = s.cloud();
+             const Index n = c.size();
+             py::dict d;
+             d["position"] = array_of<Dim, Real>(c.position, n);
+             d["velocity"] = array_of<Dim, Real>(c.velocity, n);
+             d["acceleration"] = array_of<Dim, Real>(c.acceleration, n);
+             d["pressure"] = array_of(c.pressure);
+             std::vector<std::uint8_t> k(static_cast<std::size_t>(n));
+             for (Index i = 0; i < n; ++i) k[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(c.kind[i]);
+             d["kind"] = array_of(k);
+             d["fluid_size"] = s.fluid_size();
+             return d;
+           })
+      .def("sample_pressure",
+           [](const S& s, const py::array& at) { return array_of(s.sample_pressure(points_of<Dim, Real>(at, "probes"))); })
+      .def("wave_elevation",
+           [](const S& s, const py::array& at) { return array_of(s.wave_elevation(points_of<Dim, Real>(at, "wave probes"))); })
+      .def("phase_times", [](const S& s) {
+        py::dict d;
+        for (int p = 0; p < static_cast<int>(Phase::count); ++p) d[phase_name(static_cast<Phase>(p))] = s.phase_times()[p];
+        return d;
+      });
+}
+
+}  // namespace
+
+void bind_solver(py::module_& m) {
+  bind<2, float>(m, "2f");
+  bind<2, double>(m, "2d");
+  bind<3, float>(m, "3f");
+  bind<3, double>(m, "3d");
+}
+
+}  // namespace gw::bindings

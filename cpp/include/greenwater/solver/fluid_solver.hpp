@@ -1,0 +1,117 @@
+// The incompressible free-surface solver: the time step of thesis §4.1 with each of its
+// sub-steps (boundary points §3.4.2, free surface §3.5, pressure equation §3.6, momentum §3.7,
+// Lagrangian advection and position-based volume conservation §3.8, adaptive time step §3.8.4).
+//
+// Fluid points persist between steps; boundary points are regenerated every step and appended
+// after them (indices n_fluid .. n_fluid + n_boundary - 1), so one Operators object serves the
+// whole cloud. Each sub-step is timed (phase_times()).
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "greenwater/geometry.hpp"
+#include "greenwater/operators.hpp"
+#include "greenwater/point_cloud.hpp"
+#include "greenwater/solver/solver_settings.hpp"
+
+namespace gw {
+
+/// Wall condition of a solid patch (thesis table 2.1).
+template <int Dim, class Real>
+struct WallCondition {
+  bool free_slip = false;
+  Vec<Dim, Real> surface_velocity = Vec<Dim, Real>::Zero();  // tangential velocity of a fixed wall (a lid)
+};
+
+/// What one step did, for the log.
+struct StepReport {
+  double time = 0, dt = 0;
+  int fluid_points = 0, boundary_points = 0, free_surface_points = 0;
+  int iterations = 0;
+  double residual = 0;
+  std::string solver_status;
+  bool singular = false;  // no Dirichlet point anywhere: the all-Neumann problem of §5.2
+  int removed = 0;        // points removed this step (left the domain or non-finite)
+  double volume = 0;      // fluid volume (see FluidSolver::fluid_volume)
+  double kinetic_energy = 0;
+  double max_speed = 0;
+  double max_divergence = 0;
+};
+
+/// Phases of the step, in order.
+enum class Phase : int {
+  boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, count
+};
+const char* phase_name(Phase p);
+
+template <int Dim, class Real>
+class FluidSolver {
+ public:
+  using VecT = Vec<Dim, Real>;
+
+  /// `patches`: the solid patches (free-surface patches only bound the initial fill and are not
+  /// passed); each is oriented here so that its normals point out of the fluid. `points`: the
+  /// initial fluid points (from the flood fill). Throws std::invalid_argument naming the setting.
+  FluidSolver(SolverSettings settings, std::vector<Patch<Dim, Real>> patches,
+              std::vector<WallCondition<Dim, Real>> walls, std::vector<VecT> points, VecT initial_velocity);
+  ~FluidSolver();
+
+  /// Advances one time step (adaptive or fixed); returns what it did.
+  StepReport step();
+  /// Advances with steps that end exactly at `time` (the last step shortened) or at the first
+  /// step beyond it when the fixed step does not divide the interval.
+  double time() const { return time_; }
+  Index steps() const { return steps_; }
+  const SolverSettings& settings() const { return settings_; }
+
+  // ---- state (fluid points first, then this step's boundary points) ----
+  /// Fluid and boundary points of the last step.
+  const PointCloud<Dim, Real>& cloud() const { return cloud_; }
+  Index fluid_size() const { return n_fluid_; }
+  Index total_removed() const { return removed_total_; }
+  /// Sum over fluid points of Delta^d rho_rest / rho_i (PBD density), free-surface points counted
+  /// as Delta^d: the volume the points represent.
+  double fluid_volume() const;
+  double kinetic_energy() const;
+
+  /// Pressure interpolated (Shepard, (3.4)) at `at` from fluid and boundary points within h;
+  /// 0 (the air pressure) where no point is within h.
+  std::vector<Real> sample_pressure(const std::vector<VecT>& at) const;
+  /// Free-surface elevation on vertical lines through `at`: the highest fluid point within Delta
+  /// of the line, plus Delta/2 (each point stands for a cell of size Delta); NaN where no fluid.
+  std::vector<Real> wave_elevation(const std::vector<VecT>& at) const;
+
+  /// Accumulated wall seconds per phase since construction.
+  const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
+
+  /// The weight of a wall point in the PBD density (see position_based_dynamics): calibrated so
+  /// that a lattice whose first layer sits Delta/2 from a flat wall is at rest density.
+  Real wall_weight() const { return wall_weight_; }
+  Real rest_density() const { return rest_density_; }
+
+ private:
+  void generate_boundary_points();
+  void detect_free_surface(Operators<Dim, Real>& ops);
+  Real choose_time_step(const NeighbourLists& nbrs) const;
+  void enforce_walls(const std::vector<VecT>& displacement_reference);
+  Index remove_outside();
+
+  SolverSettings settings_;
+  std::vector<Patch<Dim, Real>> patches_;
+  std::vector<WallCondition<Dim, Real>> walls_;
+  PointCloud<Dim, Real> cloud_;   // fluid points [0, n_fluid_), boundary points after
+  Index n_fluid_ = 0;
+  std::vector<VecT> velocity_previous_;  // u_{n-1} of the fluid points
+  std::vector<std::uint8_t> free_surface_;
+  double time_ = 0, dt_previous_ = 0;
+  Index steps_ = 0, removed_total_ = 0;
+  Real delta_, h_, rest_density_ = 1, wall_weight_ = 1;
+  VecT gravity_;
+  std::vector<Real> density_;  // PBD density of the fluid points after the last step
+  std::array<double, static_cast<int>(Phase::count)> phase_times_{};
+};
+
+}  // namespace gw

@@ -1,0 +1,69 @@
+// Parameters of the flow solver (thesis chapter 3; names follow appendix J where it has them).
+// Lengths given "in units of spacing" are multiplied by Delta (resolution.spacing).
+#pragma once
+
+#include <array>
+#include <limits>
+#include <string>
+
+namespace gw {
+
+/// Velocity update of table 3.1.
+enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
+
+struct SolverSettings {
+  // ---- fluid and discretisation ----
+  double spacing = 0;               // Delta
+  double compact_radius = 2.4;      // h / Delta (appendix J default)
+  double density = 1000;            // rho
+  double viscosity = 1e-6;          // nu, kinematic
+  std::array<double, 3> gravity{0, -9.81, 0};
+
+  // ---- integration (§3.7.1, §3.8.1) ----
+  VelocityScheme velocity_scheme = VelocityScheme::bdf2;
+  int position_order = 2;           // 1: (3.87), 2: (3.88), 3: jerk-corrected (3.89)
+
+  // ---- time step (§3.7.2, §3.8.4) ----
+  bool fixed_time_step = false;
+  double time_step = 0;             // the fixed step, s
+  double cfl = 1.8;                 // eps_c of (3.86)
+  double min_distance = 0.4;        // Delta_min / Delta of (3.100)
+  double max_time_step = std::numeric_limits<double>::infinity();
+  double initial_time_step = 0;     // 0: from the acceleration bound
+  double max_growth = 1.25;         // dt_{n+1} <= max_growth dt_n (keeps BDF2's step ratio r_t bounded)
+
+  // ---- pressure equation (§3.6, §4.2.4) ----
+  std::string solver = "qmrcgstab";
+  int max_iterations = 700;
+  double max_error = 1e-6;          // relative residual
+  bool jacobi = true;               // diagonal preconditioner (appendix D)
+  double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
+  double lambda_laplacian = 1.0;    // lambda_L of (3.59)
+
+  // ---- divergence damping (3.70), (3.75) ----
+  double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
+  double c_min = 0.0;               // m/s, floor of the damping speed
+  double lambda_b = 1.0;            // boundary feedback of (3.75)
+
+  // ---- free surface (§3.5) ----
+  double free_surface_threshold = 0.5;  // lambda_FS of (3.47)
+  double scan_radius = 0.8;             // R / Delta of the scan sphere (§3.5.2)
+
+  // ---- boundary points (§3.4.2) ----
+  double projection_distance = 1.0;     // fluid points closer than this (x Delta) to a wall are projected
+  double merge_distance = 0.3;          // boundary points closer than this (x Delta) to an earlier one are dropped
+  double wall_clearance = 0.4;          // fluid points are kept this far (x Delta) on the fluid side of walls
+
+  // ---- position-based volume conservation (§3.8.3) ----
+  int pbd_iterations = 7;
+  double pbd_radius = 1.6;          // h_P / Delta
+  double compression = 1.0;
+  double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
+  bool pbd_velocity_update = false;  // carry velocities to the corrected positions (Taylor (3.5)); off: see fluid_solver.cpp
+
+  // ---- domain: points outside [lo, hi] are removed (step 15 of §4.1) ----
+  bool has_domain = false;
+  std::array<double, 3> domain_lo{}, domain_hi{};
+};
+
+}  // namespace gw

@@ -1,0 +1,484 @@
+// The time step of thesis §4.1: orchestration, pressure equation (§3.6), momentum (§3.7),
+// advection (§3.8.1) and the adaptive time step (§3.8.4). Boundary points, free surface and
+// position-based dynamics have their own files.
+#include "greenwater/solver/fluid_solver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "greenwater/krylov.hpp"
+#include "greenwater/morton.hpp"
+#include "greenwater/parallel.hpp"
+#include "greenwater/poisson.hpp"
+#include "greenwater/solver/position_based_dynamics.hpp"
+
+namespace gw {
+
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::boundary_points: return "boundary_points";
+    case Phase::neighbours: return "neighbours";
+    case Phase::free_surface: return "free_surface";
+    case Phase::pressure_setup: return "pressure_setup";
+    case Phase::krylov: return "krylov";
+    case Phase::momentum: return "momentum";
+    case Phase::advection: return "advection";
+    case Phase::pbd: return "pbd";
+    default: return "unknown";
+  }
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct PhaseTimer {
+  std::array<double, static_cast<int>(Phase::count)>& times;
+  Clock::time_point t0 = Clock::now();
+  void lap(Phase p) {
+    const auto t1 = Clock::now();
+    times[static_cast<int>(p)] += std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
+  }
+};
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+template <class T>
+void compact(std::vector<T>& a, const std::vector<Index>& keep) {
+  std::vector<T> b(keep.size());
+  for (std::size_t k = 0; k < keep.size(); ++k) b[k] = a[static_cast<std::size_t>(keep[k])];
+  a.swap(b);
+}
+
+}  // namespace
+
+template <int Dim, class Real>
+FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Real>> patches,
+                                    std::vector<WallCondition<Dim, Real>> walls, std::vector<VecT> points,
+                                    VecT initial_velocity)
+    : settings_(std::move(s)), patches_(std::move(patches)), walls_(std::move(walls)) {
+  const SolverSettings& st = settings_;
+  require(st.spacing > 0 && std::isfinite(st.spacing), "resolution.spacing must be a positive number");
+  require(st.compact_radius > 1.0, "resolution.compact_radius must exceed 1 (in units of spacing)");
+  require(st.density > 0, "fluid.density must be positive");
+  require(st.viscosity >= 0, "fluid.viscosity must not be negative");
+  require(st.position_order >= 1 && st.position_order <= 3, "integration.position must be 1, 2 or 3");
+  require(!st.fixed_time_step || st.time_step > 0, "integration.time_step.fixed must be positive");
+  require(st.pbd_radius > 1.0, "reordering.radius must exceed 1 (in units of spacing)");
+  require(walls_.size() == patches_.size(), "one wall condition per solid patch");
+  require(!points.empty(), "no fluid points: check fluid.flood_points and the patches");
+  for (const auto& p : patches_) require(p.type() == PatchType::solid, "patch '" + p.name() + "' is not solid");
+  krylov::parse_method(st.solver);  // throws for an unknown name
+
+  delta_ = Real(st.spacing);
+  h_ = Real(st.compact_radius * st.spacing);
+  gravity_ = VecT::Zero();
+  for (int a = 0; a < Dim; ++a) gravity_[a] = Real(st.gravity[a]);
+  n_fluid_ = static_cast<Index>(points.size());
+  cloud_.resize(n_fluid_);
+  cloud_.position = std::move(points);
+  for (Index i = 0; i < n_fluid_; ++i) cloud_.velocity[i] = initial_velocity;
+  velocity_previous_ = cloud_.velocity;
+
+  // Orient every solid patch so that its normals point out of the fluid: the fluid points near it
+  // must lie on the negative side, (x - closest) . n < 0.
+  for (auto& patch : patches_) {
+    std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
+    closest_points(patch, Span<const VecT>{cloud_.position.data(), n_fluid_},
+                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(2) * delta_);
+    Index pos = 0, neg = 0;
+    for (const auto& q : c)
+      if (q.found() && q.feature == Feature::interior) (q.signed_distance > 0 ? pos : neg)++;
+    if (pos > neg) patch.flip();
+  }
+  rest_density_ = pbd_rest_density<Dim, Real>(delta_, Real(st.pbd_radius) * delta_);
+  wall_weight_ = pbd_wall_weight<Dim, Real>(delta_, Real(st.pbd_radius) * delta_);
+  density_.assign(static_cast<std::size_t>(n_fluid_), rest_density_);
+  free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
+}
+
+template <int Dim, class Real>
+FluidSolver<Dim, Real>::~FluidSolver() = default;
+
+/// Adaptive step (§3.8.4): the smallest time in which two neighbours, moving with their current
+/// velocities, come closer than Delta_min (3.99)-(3.100), limited by the CFL bound
+/// eps_c Delta / |u_i| (3.86), the explicit-viscosity bound eps_nu (1/2)^d Delta^2 / nu ((3.84), with
+/// Delta^2: the bound must have units of time), an acceleration bound sqrt(0.1 Delta / |a|max) (a
+/// point starting from rest moves at most Delta/20 in its first step), growth by at most
+/// max_growth per step, and the user's maximum.
+template <int Dim, class Real>
+Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
+  const SolverSettings& st = settings_;
+  if (st.fixed_time_step) return Real(st.time_step);
+  const Index n = n_fluid_;
+  const VecT* x = cloud_.position.data();
+  const VecT* u = cloud_.velocity.data();
+  const Index* off = nb.offsets.data();
+  const Index* idx = nb.indices.data();
+  const double dmin2 = std::pow(st.min_distance * double(delta_), 2);
+  const double d = double(delta_);
+  std::vector<double> limit(static_cast<std::size_t>(n));
+  double* lim = limit.data();
+  parallel_for(backend::OpenMP{}, n, [=](Index i) {
+    double best = std::numeric_limits<double>::infinity();
+    const double ui = double(u[i].norm());
+    if (ui > 0) best = st.cfl * d / ui;  // (3.86)
+    for (Index k = off[i]; k < off[i + 1]; ++k) {
+      const Index j = idx[k];
+      const Eigen::Matrix<double, Dim, 1> xij = (x[i] - x[j]).template cast<double>();
+      const Eigen::Matrix<double, Dim, 1> uij = (u[i] - u[j]).template cast<double>();
+      const double uu = uij.squaredNorm(), xu = xij.dot(uij), xx = xij.squaredNorm();
+      if (!(uu > 0) || !(xu < 0) || xx <= dmin2) continue;  // separating, or already closer (handled by PBD)
+      const double disc = xu * xu + uu * (dmin2 - xx);        // (3.100)
+      if (disc < 0) continue;                                 // they pass each other farther than Delta_min
+      const double t = (-std::sqrt(disc) - xu) / uu;          // the smaller positive root
+      if (t > 0 && t < best) best = t;
+    }
+    lim[i] = best;
+  });
+  double dt = std::numeric_limits<double>::infinity();
+  for (double v : limit) dt = std::min(dt, v);
+  if (st.viscosity > 0) dt = std::min(dt, 0.5 * std::pow(0.5, Dim) * d * d / st.viscosity);
+  double amax = double(gravity_.norm());
+  for (Index i = 0; i < n; ++i) amax = std::max(amax, double(cloud_.acceleration[i].norm()));
+  if (amax > 0) dt = std::min(dt, std::sqrt(0.1 * d / amax));
+  if (steps_ == 0 && st.initial_time_step > 0) dt = st.initial_time_step;
+  if (dt_previous_ > 0) dt = std::min(dt, st.max_growth * dt_previous_);
+  dt = std::min(dt, st.max_time_step);
+  if (!std::isfinite(dt) || dt <= 0) dt = 0.1 * d;  // nothing moves and nothing accelerates
+  return Real(dt);
+}
+
+template <int Dim, class Real>
+StepReport FluidSolver<Dim, Real>::step() {
+  const SolverSettings& st = settings_;
+  PhaseTimer timer{phase_times_};
+  StepReport rep;
+
+  // Keep memory access local: fluid points sorted along a Morton curve every 25 steps.
+  if (steps_ % 25 == 0 && n_fluid_ > 0) {
+    cloud_.resize(n_fluid_);
+    const std::vector<Index> order = morton_order<Dim, Real>(Span<const VecT>{cloud_.position.data(), n_fluid_}, h_);
+    cloud_.reorder(order);
+    std::vector<Index> o(order);
+    compact(velocity_previous_, o);
+    compact(density_, o);
+    compact(free_surface_, o);
+  }
+
+  // ---- steps 1-4: boundary points ----
+  generate_boundary_points();
+  const Index nf = n_fluid_;
+  const Index n = cloud_.size();
+  timer.lap(Phase::boundary_points);
+
+  // ---- step 5: neighbours (and operators on the whole cloud) ----
+  const LaplacianWeighting lw = default_weighting(LaplacianVariant::sum);
+  std::unique_ptr<Operators<Dim, Real>> ops = make_operators<Dim, Real>(cloud_.position, h_, lw.laplacian);
+  timer.lap(Phase::neighbours);
+
+  // ---- steps 6-7: renormalisation and free surface ----
+  detect_free_surface(*ops);
+  for (Index i = 0; i < nf; ++i) cloud_.kind[i] = free_surface_[i] ? PointKind::free_surface : PointKind::fluid;
+  timer.lap(Phase::free_surface);
+
+  const Real dt = choose_time_step(ops->neighbours());
+
+  // ---- steps 8-9: viscous term, divergence, PPE right-hand side ----
+  std::vector<VecT> lap_u(static_cast<std::size_t>(n), VecT::Zero());
+  std::vector<Real> div(static_cast<std::size_t>(n), Real(0));
+  std::vector<VecT> grad_div(static_cast<std::size_t>(n), VecT::Zero());
+  Real* ud = reinterpret_cast<Real*>(cloud_.velocity.data());
+  Real* ld = reinterpret_cast<Real*>(lap_u.data());
+  for (int a = 0; a < Dim; ++a)
+    ops->laplacian(LaplacianVariant::sum, lw, StridedSpan<const Real>{ud + a, n, Dim}, StridedSpan<Real>{ld + a, n, Dim},
+                   nullptr);  // (3.36) per component
+  ops->divergence(lw.gradient, cloud_.velocity.data(), div.data());  // (3.23)
+  ops->gradient(lw.gradient, StridedSpan<const Real>{div.data(), n, 1}, grad_div.data());
+
+  PoissonBoundary<Dim, Real> bc;
+  bc.kind.assign(static_cast<std::size_t>(n), BoundaryCondition::interior);
+  bc.normal.assign(static_cast<std::size_t>(n), VecT::Zero());
+  bc.parent.assign(static_cast<std::size_t>(n), -1);
+  std::vector<Real> values(static_cast<std::size_t>(n), Real(0));
+  const Real rho = Real(st.density), nu = Real(st.viscosity);
+  const NeighbourLists& nb = ops->neighbours();
+  {
+    const Index* off = nb.offsets.data();
+    const Index* idx = nb.indices.data();
+    const VecT* u = cloud_.velocity.data();
+    const Real* dv = div.data();
+    Real* val = values.data();
+    const std::uint8_t* fs = free_surface_.data();
+    const Real lc = Real(st.lambda_c), cmin = Real(st.c_min), d = delta_;
+    const Real cap = Real(1) / dt;
+    parallel_for(backend::OpenMP{}, nf, [=](Index i) {
+      if (fs[i]) return;
+      Real cmax = 0;  // c_max,i of (3.70): the largest relative speed in the neighbourhood
+      for (Index k = off[i]; k < off[i + 1]; ++k) cmax = std::max(cmax, (u[i] - u[idx[k]]).norm());
+      // (3.70), capped at 1/dt, the full BDF1 correction (3.68) beyond which the damping overshoots
+      const Real lambda_f = std::min(std::max(lc * cmax / d, cmin / d), cap);
+      val[i] = rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
+    });
+  }
+  for (Index i = 0; i < nf; ++i)
+    if (free_surface_[i]) bc.kind[i] = BoundaryCondition::dirichlet;  // (3.53), p = p_air = 0
+  const Real lb = Real(st.lambda_b);
+  for (Index b = nf; b < n; ++b) {
+    const Index p = cloud_.parent[b];
+    const VecT nrm = cloud_.normal[b];
+    if (free_surface_[p]) {  // the wall under a free-surface point: at the air pressure
+      bc.kind[b] = BoundaryCondition::dirichlet;
+      continue;
+    }
+    bc.kind[b] = BoundaryCondition::neumann;
+    bc.normal[b] = nrm;
+    bc.parent[b] = p;
+    // (3.75): n.grad p = rho n.[f - nu curl curl u - (1 + lambda_B) dg/dt + lambda_B a], with
+    // curl curl u = grad(div u) - lap u (2.23) at the parent and a the parent's last acceleration.
+    const VecT ccu = grad_div[p] - lap_u[p];
+    const VecT dgdt = cloud_.acceleration[b];
+    values[b] = rho * nrm.dot(gravity_ - nu * ccu - (Real(1) + lb) * dgdt + lb * cloud_.acceleration[p]);
+  }
+
+  PoissonOptions popt;
+  popt.diagonal_shift = st.diagonal_shift;
+  popt.lambda_laplacian = st.lambda_laplacian;
+  bool any_dirichlet = false;
+  for (auto k : bc.kind) any_dirichlet |= k == BoundaryCondition::dirichlet;
+  rep.singular = !any_dirichlet;
+  // All-Neumann (confined) flow, §5.2: the pressure is defined up to a constant. The diagonal
+  // shift is raised to 1e-5 so the system is regular; the constant it settles to absorbs the
+  // discrete incompatibility of the right-hand side uniformly, and the warm start keeps it.
+  if (rep.singular) popt.diagonal_shift = std::max(popt.diagonal_shift, 1e-5);
+  auto poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, PoissonCoefficients<Dim, Real>{}, popt);
+  if (!rep.singular) {
+    // Every clump needs a Dirichlet point (§3.6.2): a clump without one gets its representative.
+    const std::vector<Index> clumps = poisson->unconstrained_clumps();
+    if (!clumps.empty()) {
+      for (Index r : clumps) {
+        Index q = r >= nf ? cloud_.parent[r] : r;
+        bc.kind[q] = BoundaryCondition::dirichlet;
+        bc.normal[q] = VecT::Zero();
+        bc.parent[q] = -1;
+        values[q] = 0;
+        if (q < nf) free_surface_[q] = 1;
+        for (Index b = nf; b < n; ++b)
+          if (bc.parent[b] == q) {
+            bc.kind[b] = BoundaryCondition::dirichlet;
+            bc.parent[b] = -1;
+            values[b] = 0;
+          }
+      }
+      poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, PoissonCoefficients<Dim, Real>{}, popt);
+    }
+  }
+  std::vector<Real> b(static_cast<std::size_t>(n));
+  poisson->right_hand_side(values.data(), b.data());
+  timer.lap(Phase::pressure_setup);
+
+  // ---- step 10: Krylov solve, warm-started from the last pressure ----
+  std::vector<Real> p(cloud_.pressure);
+  for (Index i = 0; i < n; ++i)
+    if (bc.kind[i] == BoundaryCondition::dirichlet) p[i] = 0;
+  krylov::Control control;
+  control.tolerance = st.max_error;
+  control.max_iterations = st.max_iterations;
+  const krylov::Method method = krylov::parse_method(st.solver);
+  krylov::Result kr;
+  if (st.jacobi) kr = krylov::solve(method, *poisson, krylov::JacobiPreconditioner<Real>(*poisson), b.data(), p.data(), control);
+  else kr = krylov::solve(method, *poisson, krylov::IdentityPreconditioner<Real>{n}, b.data(), p.data(), control);
+  bool finite = true;
+  for (Real v : p) finite &= std::isfinite(double(v));
+  if (!finite) throw std::runtime_error("pressure solve produced non-finite values (" + kr.message + ") at t = " +
+                                        std::to_string(time_) + " s; reduce the time step or check the case");
+  rep.iterations = kr.iterations;
+  rep.residual = kr.residual;
+  rep.solver_status = krylov::status_name(kr.status);
+  cloud_.pressure = p;
+  timer.lap(Phase::krylov);
+
+  // ---- steps 11-12: pressure gradient (3.10) and momentum (3.77), table 3.1 ----
+  std::vector<VecT> grad_p(static_cast<std::size_t>(n));
+  ops->gradient(lw.gradient, StridedSpan<const Real>{p.data(), n, 1}, grad_p.data());
+  std::vector<VecT> u_old(cloud_.velocity.begin(), cloud_.velocity.begin() + nf);
+  std::vector<VecT> a_old(cloud_.acceleration.begin(), cloud_.acceleration.begin() + nf);
+  const bool history = steps_ > 0;
+  const double rt = history && dt_previous_ > 0 ? double(dt) / dt_previous_ : 1.0;
+  for (Index i = 0; i < nf; ++i) {
+    const VecT a = -grad_p[i] / rho + nu * lap_u[i] + gravity_;  // (3.77)
+    VecT un;
+    if (!history || st.velocity_scheme == VelocityScheme::bdf1) {
+      un = u_old[i] + dt * a;
+    } else if (st.velocity_scheme == VelocityScheme::bdf2) {
+      const Real c0 = Real((1 + rt) / (1 + 2 * rt)), c1 = Real(1 + rt), c2 = Real(rt * rt / (1 + rt));
+      un = c0 * (dt * a + c1 * u_old[i] - c2 * velocity_previous_[i]);
+    } else {
+      un = u_old[i] + dt * (Real(1.5) * a - Real(0.5) * a_old[i]);
+    }
+    cloud_.acceleration_previous[i] = a_old[i];
+    cloud_.acceleration[i] = a;
+    cloud_.velocity[i] = un;
+  }
+  velocity_previous_ = u_old;
+  timer.lap(Phase::momentum);
+
+  // ---- step 13: advection, (3.87)-(3.89) ----
+  // Order 1: x += u_{n+1} dt (3.87 with the new velocity). Order 2: (3.88) as the Taylor series
+  // about the start of the step, x += [u_n + 1/2 (u_{n+1} - u_n)] dt (the velocity change over
+  // the step is the discrete acceleration). Order 3: plus the jerk term 1/6 (a_{n+1} - a_n) dt^2 (3.89).
+  std::vector<VecT> x_start(cloud_.position.begin(), cloud_.position.begin() + nf);
+  for (Index i = 0; i < nf; ++i) {
+    const VecT& un = cloud_.velocity[i];
+    VecT dx;
+    if (st.position_order == 1) dx = un * dt;
+    else dx = (u_old[i] + Real(0.5) * (un - u_old[i])) * dt;
+    if (st.position_order == 3 && history) dx += (cloud_.acceleration[i] - a_old[i]) * (dt * dt / Real(6));
+    cloud_.position[i] += dx;
+  }
+  timer.lap(Phase::advection);
+
+  // ---- step 14: volume conservation (§3.8.3), velocities carried to the corrected positions ----
+  std::vector<VecT> fluid(cloud_.position.begin(), cloud_.position.begin() + nf);
+  std::vector<VecT> walls(cloud_.position.begin() + nf, cloud_.position.end());
+  for (Index k = 0; k < n - nf; ++k) walls[k] += cloud_.velocity[nf + k] * dt * Real(0);  // fixed walls
+  PbdSettings<Dim, Real> ps;
+  ps.radius = Real(st.pbd_radius) * delta_;
+  ps.spacing = delta_;
+  ps.compression = Real(st.compression);
+  ps.relaxation = Real(st.pbd_relaxation);
+  ps.iterations = st.pbd_iterations;
+  ps.rest_density = rest_density_;
+  ps.wall_weight = wall_weight_;
+  std::vector<VecT> advected(fluid);
+  density_ = pbd_correct<Dim, Real>(fluid, walls, ps);
+  // Optionally u(x + dx) ~ u + (grad u) dx, the first-order Taylor series (3.5) of the new
+  // velocity field (its Jacobian on the step's cloud). Off by default: measured on the still-water
+  // tank (Delta = H/10) it feeds back with the PBD push of points squeezed into corners (the wall
+  // shear makes grad u large there) and the tank blows up within 1 s; with the points keeping
+  // their velocity (the PBD moves are a small fraction of Delta) it stays at rest.
+  {
+    std::vector<VecT> u_all(cloud_.velocity);
+    std::vector<Mat<Dim, Real>> jac(static_cast<std::size_t>(n));
+    ops->jacobian(lw.gradient, u_all.data(), jac.data());
+    for (Index i = 0; i < nf; ++i) {
+      cloud_.position[i] = fluid[i];
+      if (st.pbd_velocity_update && !free_surface_[i]) cloud_.velocity[i] += jac[i] * (fluid[i] - advected[i]);
+    }
+  }
+  enforce_walls(x_start);  // the boundary points stay in the cloud until the next step, for output
+  rep.removed = static_cast<int>(remove_outside());
+  timer.lap(Phase::pbd);
+
+  time_ += double(dt);
+  dt_previous_ = double(dt);
+  ++steps_;
+
+  rep.time = time_;
+  rep.dt = double(dt);
+  rep.fluid_points = static_cast<int>(n_fluid_);
+  rep.boundary_points = static_cast<int>(n - nf);
+  rep.free_surface_points = 0;
+  for (auto f : free_surface_) rep.free_surface_points += f;
+  rep.volume = fluid_volume();
+  rep.kinetic_energy = kinetic_energy();
+  for (Index i = 0; i < n_fluid_; ++i) rep.max_speed = std::max(rep.max_speed, double(cloud_.velocity[i].norm()));
+  for (Index i = 0; i < nf; ++i)
+    if (!free_surface_.empty() && i < static_cast<Index>(free_surface_.size()) && !free_surface_[i])
+      rep.max_divergence = std::max(rep.max_divergence, std::abs(double(div[i])));
+  return rep;
+}
+
+/// Step 15 of §4.1: points outside the domain box, or with non-finite state, are removed.
+template <int Dim, class Real>
+Index FluidSolver<Dim, Real>::remove_outside() {
+  std::vector<Index> keep;
+  keep.reserve(static_cast<std::size_t>(n_fluid_));
+  for (Index i = 0; i < n_fluid_; ++i) {
+    const VecT& x = cloud_.position[i];
+    bool ok = x.allFinite() && cloud_.velocity[i].allFinite();
+    if (ok && settings_.has_domain)
+      for (int a = 0; a < Dim; ++a) ok &= x[a] >= Real(settings_.domain_lo[a]) && x[a] <= Real(settings_.domain_hi[a]);
+    if (ok) keep.push_back(i);
+  }
+  const Index removed = n_fluid_ - static_cast<Index>(keep.size());
+  if (removed == 0) return 0;
+  std::vector<Index> all(keep);
+  for (Index b = n_fluid_; b < cloud_.size(); ++b) all.push_back(b);
+  cloud_.reorder_subset(all);
+  compact(velocity_previous_, keep);
+  compact(density_, keep);
+  compact(free_surface_, keep);
+  n_fluid_ = static_cast<Index>(keep.size());
+  removed_total_ += removed;
+  return removed;
+}
+
+template <int Dim, class Real>
+double FluidSolver<Dim, Real>::fluid_volume() const {
+  const double cell = std::pow(double(delta_), Dim);
+  double v = 0;
+  for (Index i = 0; i < n_fluid_; ++i) {
+    const bool fs = i < static_cast<Index>(free_surface_.size()) && free_surface_[i];
+    const double r = i < static_cast<Index>(density_.size()) ? double(density_[i]) : double(rest_density_);
+    v += fs || !(r > 0) ? cell : cell * double(rest_density_) / r;
+  }
+  return v;
+}
+
+template <int Dim, class Real>
+double FluidSolver<Dim, Real>::kinetic_energy() const {
+  const double cell = std::pow(double(delta_), Dim);
+  double e = 0;
+  for (Index i = 0; i < n_fluid_; ++i) e += 0.5 * settings_.density * cell * double(cloud_.velocity[i].squaredNorm());
+  return e;
+}
+
+template <int Dim, class Real>
+std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT>& at) const {
+  const Index n = cloud_.size();
+  std::vector<Real> out(at.size(), Real(0));
+  if (at.empty() || n == 0) return out;
+  const NeighbourLists nb = find_neighbours_at<Dim, Real>(Span<const VecT>{cloud_.position.data(), n},
+                                                          Span<const VecT>{at.data(), static_cast<Index>(at.size())}, h_);
+  const Weighting w = default_weighting(LaplacianVariant::sum).gradient;
+  for (std::size_t q = 0; q < at.size(); ++q) {
+    double sw = 0, sp = 0;
+    for (Index k = nb.offsets[q]; k < nb.offsets[q + 1]; ++k) {
+      const Index j = nb.indices[k];
+      const double wj = weight(w, double((cloud_.position[j] - at[q]).norm() / h_));  // (3.4)
+      sw += wj;
+      sp += wj * double(cloud_.pressure[j]);
+    }
+    out[q] = sw > 0 ? Real(sp / sw) : Real(0);
+  }
+  return out;
+}
+
+template <int Dim, class Real>
+std::vector<Real> FluidSolver<Dim, Real>::wave_elevation(const std::vector<VecT>& at) const {
+  std::vector<Real> out(at.size(), std::numeric_limits<Real>::quiet_NaN());
+  for (std::size_t q = 0; q < at.size(); ++q) {
+    Real best = -std::numeric_limits<Real>::infinity();
+    for (Index i = 0; i < n_fluid_; ++i) {
+      const VecT& x = cloud_.position[i];
+      Real r2 = 0;
+      for (int a = 0; a < Dim - 1; ++a) r2 += (x[a] - at[q][a]) * (x[a] - at[q][a]);
+      if (r2 < delta_ * delta_ && x[Dim - 1] > best) best = x[Dim - 1];
+    }
+    if (std::isfinite(double(best))) out[q] = best + Real(0.5) * delta_;
+  }
+  return out;
+}
+
+#define GW_INSTANTIATE(D, R) template class FluidSolver<D, R>;
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw

@@ -1,0 +1,94 @@
+// Free-surface detection (thesis §3.5, step 7 of §4.1).
+#include <cmath>
+
+#include "greenwater/parallel.hpp"
+#include "greenwater/solver/fluid_solver.hpp"
+
+namespace gw {
+
+/// Two steps:
+///  1. candidates: the neighbourhood volume (3.46) below lambda_FS V_d (3.47)-(3.48);
+///  2. validation by the scan sphere (§3.5.2): the sphere of radius R = scan_radius Delta centred
+///     Delta from the point along n_i = -B_i o_i / |B_i o_i| (towards the void) must hold no
+///     neighbour (fluid or boundary point) and its centre must not lie inside a solid; near a
+///     wall the sphere is also tried along the wall (see below); otherwise the point is inner.
+/// Fluid points with fewer than d + 1 neighbours, or flagged isolated by the
+/// renormalisation, or with no preferred direction (|B_i o_i| ~ 0 at a small volume, a single
+/// layer of points), are free surface: droplets and fragments keep p = p_air and fly under
+/// gravity, and every clump has a Dirichlet point (§3.6.2).
+/// Default lambda_FS = 0.5 (thesis: 0.3 for h = 2.8 Delta): on a lattice with h = 2.4 Delta the
+/// sum-Laplacian weighting gives V / V_d = 0.06 (2D) / 0.26 (3D) on the surface layer and 0.94 /
+/// 0.88 on the layer below, so 0.5 sits in the middle of the gap in both dimensions.
+template <int Dim, class Real>
+void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
+  const Index n = ops.size();
+  const Weighting w = default_weighting(LaplacianVariant::sum).laplacian;
+  std::vector<VecT> bo(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t> quality(static_cast<std::size_t>(n));
+  std::vector<Real> volume(static_cast<std::size_t>(n));
+  ops.renormalisation(w, nullptr, nullptr, bo.data(), nullptr, quality.data());
+  ops.neighbourhood_volume(w, volume.data());
+  const double hd = double(h_ / delta_);
+  const Real vd = Real(M_PI * (Dim + 1) / 3.0 * std::pow(hd, Dim));  // (3.48)
+  const Real limit = Real(settings_.free_surface_threshold) * vd;
+  const Real r2 = Real(settings_.scan_radius * settings_.scan_radius) * delta_ * delta_;
+  free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
+  const NeighbourLists& nb = ops.neighbours();
+  const Index* off = nb.offsets.data();
+  const Index* idx = nb.indices.data();
+  const VecT* x = ops.positions().data();
+  std::uint8_t* fs = free_surface_.data();
+  const VecT* bop = bo.data();
+  const Real* vol = volume.data();
+  const std::uint8_t* q = quality.data();
+  const Real d = delta_;
+  std::vector<PatchView<Dim, Real>> views;
+  for (const auto& p : patches_) views.push_back(p.view());
+  const PatchView<Dim, Real>* pv = views.data();
+  const Index np = static_cast<Index>(views.size());
+  parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
+    if (off[i + 1] - off[i] < Dim + 1 || (q[i] & stencil_isolated)) {
+      fs[i] = 1;
+      return;
+    }
+    if (!(vol[i] < limit)) return;  // (3.47): an inner point
+    const Real len = bop[i].norm();
+    if (!(len * d > Real(1e-6))) {
+      fs[i] = 1;
+      return;
+    }
+    // The scan sphere at x + Delta m finds void when it holds no point and does not reach a solid
+    // wall (walls are never void: a point pressed into a corner, whose projections lie just
+    // outside the sphere, or a near-wall point without boundary points must stay inner).
+    // along_wall: only a centre inside the solid blocks (the sphere may touch the wall it runs along).
+    auto void_at = [&](const VecT& m, bool along_wall) {
+      const VecT centre = x[i] + d * m;
+      for (Index k = off[i]; k < off[i + 1]; ++k)
+        if ((x[idx[k]] - centre).squaredNorm() < r2) return false;
+      for (Index p = 0; p < np; ++p) {
+        const ClosestPoint<Dim, Real> c = closest_point(pv[p], centre, d);
+        if (c.found() && (c.signed_distance > Real(0) || (!along_wall && c.distance * c.distance < r2))) return false;
+      }
+      return true;
+    };
+    const VecT n = -bop[i] / len;
+    bool is_void = void_at(n, false);
+    // Next to a wall the normal estimate leans towards the wall (the wall has one row of points,
+    // the fluid several): also scan along the wall, the normal with its wall-normal part removed.
+    for (Index p = 0; p < np && !is_void; ++p) {
+      const ClosestPoint<Dim, Real> c = closest_point(pv[p], x[i], d);
+      if (!c.found()) continue;
+      VecT t = n - n.dot(c.normal) * c.normal;
+      const Real tl = t.norm();
+      if (tl > Real(0.1)) is_void = void_at(t / tl, true);
+    }
+    if (!is_void) return;
+    fs[i] = 1;
+  });
+}
+
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::detect_free_surface(Operators<D, R>&);
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw
