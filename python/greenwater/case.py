@@ -1,0 +1,581 @@
+"""The case file: a JSON description of one simulation (thesis appendix J) and its validation.
+
+``load_case(path)`` reads a case file and ``validate_case(raw)`` checks a parsed one; both return
+a new, normalised dict in which every default is filled in, every vector is a list of floats of
+length ``dimensions`` and the mesh files are absolute paths. Every problem found is reported at
+once, in one :class:`CaseError`, one line each, every line starting with the dotted path of the
+field (``patches.tank.points[3]: expected 2 coordinates (dimensions = 2), got 3``); unknown
+fields come with a suggestion, and keys given twice in the file are reported too.
+
+The field names are those of appendix J; the fields the thesis leaves implicit (time step,
+free-surface detection, divergence damping, output) are added with the thesis's values.
+``d`` is ``dimensions``; lengths are in metres, times in seconds, angles in degrees.
+
+=================================  =============================================================
+field                              meaning [default]
+=================================  =============================================================
+name                               prefix of the output files [the case file's stem]
+description                        free text [""]
+dimensions                         2 or 3 (required)
+precision                          "single" | "double" ["double"]
+device                             "cpu" | "gpu" | "auto" ["cpu"]
+gravity                            d-vector, m/s^2 [[0, -9.81] / [0, 0, -9.81]]
+end_time                           simulated time to stop at, > 0 [None: the CLI's --until]
+fluid.density                      kg/m^3, > 0 (required)
+fluid.viscosity                    kinematic, m^2/s, >= 0 (required)
+fluid.flood_points                 points the initial fill starts from (required); the thesis's
+                                   example spells it ``flood_point`` with one point: accepted
+fluid.initial_velocity             d-vector [zeros]
+pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrcgstab"
+                                   ["qmrcgstab"]; the thesis's "qmr" means "tfqmr"
+pressure_solver.max_iterations     integer >= 1 [700]
+pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
+pressure_solver.preconditioner     "jacobi" | "none" ["jacobi"]
+integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [2]
+integration.position               1, 2, or 3 = jerk-corrected, eq. (3.89) [2]
+integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
+integration.time_step.fixed        dt, > 0; required with mode "fixed", refused otherwise
+integration.time_step.cfl          eps_c of eq. (3.86), > 0 [1.8]
+integration.time_step.min_distance Delta_min of eq. (3.100), units of spacing, 0 < x < 1 [0.4]
+integration.time_step.max          largest dt, > 0 [None]
+integration.time_step.initial      first dt, > 0, <= max [None]
+domain.min, domain.max             d-vectors, min < max; points outside are removed [None]
+resolution.spacing                 point spacing, > 0 (required)
+resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 5 [2.4]
+reordering.iterations              PBD iterations, integer >= 0 [7]
+reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
+reordering.compression             allowed compression factor, > 0 [1.0]
+free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
+free_surface.scan_radius           scan-sphere radius R / spacing (section 3.5.2), 0 < x < 1 [0.8]
+divergence_damping.lambda_c        eq. (3.70), >= 0 [1.0]
+divergence_damping.c_min           eq. (3.70), m/s, >= 0 [0.3]
+divergence_damping.lambda_b        eq. (3.75), >= 0 [1.0]
+output.directory                   results folder, relative to the case file [None: the CLI's]
+output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
+output.probes_every_step           write probes.csv every step [true]
+patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
+probes                             pressure probes, list of d-points [[]]
+wave_probes                        free-surface elevation along the vertical (last coordinate)
+                                   line through each point, list of d-points [[]]
+=================================  =============================================================
+
+A patch (``patches.NAME``):
+
+=================  ============================================================================
+type               "solid" | "free_surface" (required)
+geometry           "polyline" (2D) | "triangle" (3D) | "quad" (3D) | "box" | "mesh" (3D) (required)
+points             polyline: >= 2 d-points; triangle: 3 points; quad: 4 points
+closed             polyline only [true when the first point equals the last]
+min, max           box only, d-vectors, min < max (required)
+file               mesh only: STL/OBJ path relative to the case file (required, must exist)
+scale              mesh only, > 0 [1.0]
+translate          d-vector [zeros]
+rotate             2D: degrees about the origin; 3D: {"axis": non-zero 3-vector, "angle": degrees}
+                   [None]; applied after scale, before translate
+wall               solid only: "no_slip" | "free_slip" ["no_slip"]
+wall_velocity      solid only: tangential velocity of the surface, the geometry stays put [zeros]
+probes             pressure probes fixed to the patch, world coordinates [[]]
+=================  ============================================================================
+
+Not supported yet, and refused with a message saying so: the moving-patch fields ``velocity`` and
+``oscillation`` (planned with moving bodies) and the top-level ``tank`` (open boundaries).
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+import numbers
+import operator
+import os
+
+__all__ = ["CASE_DEFAULTS", "CaseError", "load_case", "validate_case"]
+
+REQUIRED = object()  # marks a field that has no default
+
+# Section -> field -> default; None means "absent"; "zeros"/"gravity" depend on `dimensions`.
+CASE_DEFAULTS = {
+    "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
+         "gravity": "gravity", "end_time": None},
+    "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
+    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "jacobi"},
+    "integration": {"velocity": 2, "position": 2},
+    "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4,
+                              "max": None, "initial": None},
+    "domain": {"min": None, "max": None},
+    "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
+    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0},
+    "free_surface": {"threshold": 0.5, "scan_radius": 0.8},
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0},
+    "output": {"directory": None, "interval": None, "probes_every_step": True},
+    "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
+              "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
+}
+
+SOLVERS = ("cg", "bicgstab", "gmres", "tfqmr", "qmrcgstab")
+SOLVER_ALIASES = {"qmr": "tfqmr"}
+GEOMETRIES = {"polyline": (2,), "triangle": (3,), "quad": (3,), "box": (2, 3), "mesh": (3,)}
+_GEOMETRY_FIELDS = {"polyline": ("points", "closed"), "triangle": ("points",), "quad": ("points",),
+                    "box": ("min", "max"), "mesh": ("file", "scale")}
+_POINT_COUNTS = {"triangle": 3, "quad": 4}
+_UNSUPPORTED = {
+    "tank": "open boundaries are not supported yet; remove the field",
+    "velocity": "moving patches are not supported yet (planned with moving bodies); remove the field",
+    "oscillation": "moving patches are not supported yet (planned with moving bodies); remove the field",
+}
+_SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
+             "free_surface", "divergence_damping", "output")
+_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes")
+
+
+class CaseError(ValueError):
+    """An invalid case; ``errors`` lists the problems, each starting with the field's dotted path."""
+
+    def __init__(self, errors, source=None):
+        self.errors = list(errors)
+        self.source = source
+        prefix = f"{source}: " if source else ""
+        super().__init__("\n".join(prefix + e for e in self.errors))
+
+
+class _Object(dict):
+    """A JSON object that remembers the keys it was given more than once."""
+
+    duplicates: tuple = ()
+
+
+def _object_pairs(pairs):
+    obj = _Object(pairs)
+    seen = set()
+    obj.duplicates = tuple(k for k, _ in pairs if k in seen or seen.add(k))
+    return obj
+
+
+def load_case(path) -> dict:
+    """Reads and validates the case file at ``path``; raises :class:`CaseError` naming the file."""
+    path = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            raw = json.load(f, object_pairs_hook=_object_pairs)
+    except json.JSONDecodeError as e:
+        raise CaseError([f"line {e.lineno}, column {e.colno}: invalid JSON: {e.msg}"], source=path) from None
+    except UnicodeDecodeError:
+        raise CaseError(["cannot read the case file: it is not UTF-8 text"], source=path) from None
+    except OSError as e:
+        raise CaseError([f"cannot read the case file: {e.strerror}"], source=path) from None
+    stem = os.path.splitext(os.path.basename(path))[0]
+    try:
+        return validate_case(raw, base_dir=os.path.dirname(os.path.abspath(path)), default_name=stem)
+    except CaseError as e:
+        raise CaseError(e.errors, source=path) from None
+
+
+def validate_case(raw: dict, base_dir=".", default_name="case") -> dict:
+    """Checks a parsed case and returns a new dict with every default filled in (module docstring)."""
+    v = _Validator(os.path.abspath(os.fspath(base_dir)))
+    case = v.case(raw, default_name)
+    if v.errors:
+        raise CaseError(v.errors)
+    return case
+
+
+def _is_number(x):
+    return isinstance(x, numbers.Real) and not isinstance(x, bool)
+
+
+def _show(x, limit=60):
+    """``x`` as it would read in the case file, shortened."""
+    try:
+        text = json.dumps(x)
+    except (TypeError, ValueError):
+        text = repr(x)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class _Validator:
+    """Walks a raw case, collecting errors; each check returns the normalised value or None."""
+
+    def __init__(self, base_dir):
+        self.base_dir = base_dir
+        self.errors = []
+        self.d = None
+
+    def error(self, path, message):
+        self.errors.append(f"{path or '(top level)'}: {message}")
+
+    # ---- generic checks -------------------------------------------------------------------------
+    def obj(self, path, value, fields, unsupported=()):
+        """``value`` as a dict (None if it is not one), with unknown, duplicated and unsupported keys reported."""
+        if not isinstance(value, dict):
+            self.error(path, f"expected an object {{...}}, got {_show(value)}")
+            return None
+        prefix = f"{path}." if path else ""
+        for key in getattr(value, "duplicates", ()):
+            self.error(prefix + key, "given more than once; keep one")
+        for key in value:
+            if key in unsupported:
+                self.error(prefix + key, _UNSUPPORTED[key])
+            elif key not in fields:
+                close = difflib.get_close_matches(key, fields, n=1)
+                hint = f"did you mean '{close[0]}'?" if close else "known fields: " + ", ".join(fields)
+                self.error(prefix + key, f"unknown field; {hint}")
+        return value
+
+    def number(self, path, x, gt=None, ge=None, lt=None, le=None, integer=False, unit=""):
+        kind = "an integer" if integer else "a number"
+        if not _is_number(x) or (integer and not isinstance(x, numbers.Integral) and not float(x).is_integer()):
+            self.error(path, f"expected {kind}, got {_show(x)}")
+            return None
+        if not math.isfinite(x):
+            self.error(path, f"expected a finite number, got {x}")
+            return None
+        x = int(x) if integer else float(x)
+        bounds = [(b, w, f) for b, w, f in ((gt, ">", operator.gt), (ge, ">=", operator.ge),
+                                            (lt, "<", operator.lt), (le, "<=", operator.le)) if b is not None]
+        if not all(f(x, b) for b, _, f in bounds):
+            limits = " and ".join(f"{w} {b:g}" for b, w, _ in bounds) + (f" ({unit})" if unit else "")
+            self.error(path, f"must be {limits}, got {x:g}")
+            return None
+        return x
+
+    def optional_positive(self, path, x, unit=""):
+        return None if x is None else self.number(path, x, gt=0, unit=unit)
+
+    def choice(self, path, x, choices, aliases=None):
+        if isinstance(x, str) and x in choices:
+            return x
+        if isinstance(x, str) and aliases and x in aliases:
+            return aliases[x]
+        close = difflib.get_close_matches(x, choices, n=1) if isinstance(x, str) else []
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        self.error(path, f"expected one of {', '.join(map(_show, choices))}, got {_show(x)}{hint}")
+        return None
+
+    def int_choice(self, path, x, meanings):
+        x = self.number(path, x, integer=True)
+        if x is not None and x not in meanings:
+            self.error(path, "expected " + ", ".join(f"{k} ({m})" for k, m in meanings.items()) + f", got {x}")
+            return None
+        return x
+
+    def boolean(self, path, x):
+        if not isinstance(x, bool):
+            self.error(path, f"expected true or false, got {_show(x)}")
+            return None
+        return x
+
+    def string(self, path, x):
+        if not isinstance(x, str):
+            self.error(path, f"expected a string, got {_show(x)}")
+            return None
+        return x
+
+    def vector(self, path, x):
+        d = self.d
+        if not isinstance(x, (list, tuple)):
+            self.error(path, f"expected a list of {d} numbers, got {_show(x)}")
+            return None
+        if len(x) != d:
+            self.error(path, f"expected {d} coordinates (dimensions = {self.d}), got {len(x)}")
+            return None
+        comps = [self.number(f"{path}[{i}]", c) for i, c in enumerate(x)]
+        return None if None in comps else comps
+
+    def points(self, path, x, at_least=0, exactly=None):
+        if not isinstance(x, (list, tuple)) or (x and not isinstance(x[0], (list, tuple))):
+            self.error(path, f"expected a list of points [[x, y{', z' if self.d == 3 else ''}], ...], got {_show(x)}")
+            return None
+        if exactly is not None and len(x) != exactly:
+            self.error(path, f"expected exactly {exactly} points, got {len(x)}")
+            return None
+        if len(x) < at_least:
+            self.error(path, f"expected at least {at_least} points, got {len(x)}")
+            return None
+        pts = [self.vector(f"{path}[{i}]", p) for i, p in enumerate(x)]
+        return None if None in pts else pts
+
+    def section(self, path, raw, checks, extra=(), unsupported=(), satisfied=()):
+        """Checks the fields of one object: ``checks`` maps field -> function(path, value).
+
+        ``extra`` fields are allowed but left to the caller, as are the required ``satisfied`` ones.
+        Returns the checked fields with defaults filled in, and the raw object ({} if it is not one).
+        """
+        defaults = CASE_DEFAULTS[path]
+        given = self.obj(path, raw, tuple(defaults) + tuple(extra), unsupported)
+        out = {}
+        for key, default in defaults.items():
+            sub = f"{path}.{key}" if path else key
+            if given is not None and key in given:
+                out[key] = checks[key](sub, given[key])
+            elif default is REQUIRED:
+                if given is not None and key not in satisfied:
+                    self.error(sub, "required field is missing")
+                out[key] = None
+            else:
+                out[key] = self.default(default)
+        return out, given if given is not None else {}
+
+    def default(self, value):
+        if value == "zeros":
+            return [0.0] * self.d
+        if value == "gravity":
+            return [0.0] * (self.d - 1) + [-9.81]
+        return list(value) if isinstance(value, list) else value
+
+    # ---- the case -------------------------------------------------------------------------------
+    def case(self, raw, default_name):
+        if not isinstance(raw, dict):
+            self.error("", f"expected a JSON object {{...}}, got {_show(raw)}")
+            return {}
+        if "dimensions" not in raw:
+            self.error("dimensions", "required field is missing; set 2 or 3")
+        else:
+            self.d = self.int_choice("dimensions", raw["dimensions"], {2: "2D", 3: "3D"})
+        if self.d is None:  # every vector's length depends on it: report unknown fields and stop
+            self.obj("", raw, _TOP_FIELDS, unsupported=("tank",))
+            return {}
+
+        top, _ = self.section("", raw, {
+            "name": self.name, "description": self.string, "dimensions": lambda p, x: self.d,
+            "precision": lambda p, x: self.choice(p, x, ("single", "double")),
+            "device": lambda p, x: self.choice(p, x, ("cpu", "gpu", "auto")),
+            "gravity": self.vector,
+            "end_time": lambda p, x: self.optional_positive(p, x, "s"),
+        }, extra=_TOP_FIELDS[len(CASE_DEFAULTS[""]):], unsupported=("tank",))
+        case = {k: top[k] for k in CASE_DEFAULTS[""]}
+        if "name" not in raw:
+            case["name"] = default_name
+
+        # domain first: flood points are checked against it
+        case["domain"] = self.domain(raw.get("domain", {}))
+        case["fluid"] = self.fluid(raw.get("fluid"), "fluid" in raw, case["domain"])
+        case["pressure_solver"], _ = self.section("pressure_solver", raw.get("pressure_solver", {}), {
+            "solver": lambda p, x: self.choice(p, x, SOLVERS, SOLVER_ALIASES),
+            "max_iterations": lambda p, x: self.number(p, x, ge=1, integer=True),
+            "max_error": lambda p, x: self.number(p, x, gt=0, lt=1),
+            "preconditioner": lambda p, x: self.choice(p, x, ("jacobi", "none")),
+        })
+        case["integration"] = self.integration(raw.get("integration", {}))
+        case["resolution"], _ = self.section("resolution", raw.get("resolution", {}), {
+            "spacing": lambda p, x: self.number(p, x, gt=0, unit="m"),
+            "compact_radius": lambda p, x: self.number(p, x, gt=1.0, le=5.0, unit="units of spacing"),
+        })
+        case["reordering"], _ = self.section("reordering", raw.get("reordering", {}), {
+            "iterations": lambda p, x: self.number(p, x, ge=0, integer=True),
+            "radius": lambda p, x: self.number(p, x, gt=1, unit="units of spacing"),
+            "compression": lambda p, x: self.number(p, x, gt=0),
+        })
+        case["free_surface"], _ = self.section("free_surface", raw.get("free_surface", {}), {
+            "threshold": lambda p, x: self.number(p, x, gt=0, lt=1),
+            "scan_radius": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
+        })
+        case["divergence_damping"], _ = self.section("divergence_damping", raw.get("divergence_damping", {}), {
+            "lambda_c": lambda p, x: self.number(p, x, ge=0),
+            "c_min": lambda p, x: self.number(p, x, ge=0, unit="m/s"),
+            "lambda_b": lambda p, x: self.number(p, x, ge=0),
+        })
+        case["output"], _ = self.section("output", raw.get("output", {}), {
+            "directory": self.directory,
+            "interval": lambda p, x: self.optional_positive(p, x, "s"),
+            "probes_every_step": self.boolean,
+        })
+        case["patches"] = self.patches(raw.get("patches"), "patches" in raw)
+
+        probes = self.points("probes", raw.get("probes", [])) or []
+        for patch in case["patches"].values():
+            probes += [list(p) for p in patch.get("probes") or []]
+        case["probes"] = probes
+        case["probe_names"] = [f"p{i}" for i in range(len(probes))]
+        case["wave_probes"] = self.points("wave_probes", raw.get("wave_probes", [])) or []
+        case["wave_probe_names"] = [f"w{i}" for i in range(len(case["wave_probes"]))]
+        return case
+
+    def name(self, path, x):
+        x = self.string(path, x)
+        if x is not None and (not x.strip() or x in (".", "..") or any(c in x for c in "/\\")):
+            self.error(path, f"must be usable as a file name (no '/' or '\\', not empty), got {_show(x)}")
+            return None
+        return x
+
+    def directory(self, path, x):
+        if x is None:
+            return None
+        x = self.string(path, x)
+        if x is not None and not x:
+            self.error(path, "must not be empty; remove the field to let the command line choose")
+            return None
+        return None if x is None else os.path.normpath(os.path.join(self.base_dir, os.path.expanduser(x)))
+
+    def domain(self, raw):
+        out, _ = self.section("domain", raw, {
+            "min": lambda p, x: None if x is None else self.vector(p, x),
+            "max": lambda p, x: None if x is None else self.vector(p, x),
+        })
+        lo, hi = out["min"], out["max"]
+        if lo and hi and not all(a < b for a, b in zip(lo, hi)):
+            self.error("domain.max", f"must be greater than domain.min in every coordinate (min = {lo}, max = {hi})")
+            out["min"] = out["max"] = None  # so that nothing else is checked against it
+        return out
+
+    def fluid(self, raw, present, domain):
+        if not present:
+            self.error("fluid", "required section is missing; add \"fluid\": {\"density\": ..., \"viscosity\": ..., "
+                                "\"flood_points\": [[...]]}")
+            return {}
+        single = isinstance(raw, dict) and "flood_point" in raw  # the thesis example's spelling
+        out, given = self.section("fluid", raw, {
+            "density": lambda p, x: self.number(p, x, gt=0, unit="kg/m^3"),
+            "viscosity": lambda p, x: self.number(p, x, ge=0, unit="kinematic, m^2/s"),
+            "flood_points": lambda p, x: self.points(p, x, at_least=1),
+            "initial_velocity": self.vector,
+        }, extra=("flood_point",), satisfied=("flood_points",) if single else ())
+        if single and "flood_points" in given:
+            self.error("fluid.flood_point", "give either flood_point (one point) or flood_points (a list of points), "
+                                            "not both")
+        elif single:
+            point = self.vector("fluid.flood_point", given["flood_point"])
+            out["flood_points"] = [point] if point else None
+        lo, hi = domain["min"], domain["max"]
+        for i, p in enumerate(out["flood_points"] or []):
+            if (lo and any(a < b for a, b in zip(p, lo))) or (hi and any(a > b for a, b in zip(p, hi))):
+                self.error(f"fluid.flood_points[{i}]", f"{p} lies outside the domain box; move it inside")
+        return out
+
+    def integration(self, raw):
+        out, given = self.section("integration", raw, {
+            "velocity": lambda p, x: self.int_choice(p, x, {1: "BDF1", 2: "BDF2", 3: "BDFA"}),
+            "position": lambda p, x: self.int_choice(p, x, {1: "first order", 2: "second order",
+                                                           3: "jerk-corrected (3.89)"}),
+        }, extra=("time_step",))
+        ts, ts_given = self.section("integration.time_step", given.get("time_step", {}), {
+            "mode": lambda p, x: self.choice(p, x, ("adaptive", "fixed")),
+            "fixed": lambda p, x: self.number(p, x, gt=0, unit="s"),
+            "cfl": lambda p, x: self.number(p, x, gt=0),
+            "min_distance": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
+            "max": lambda p, x: self.optional_positive(p, x, "s"),
+            "initial": lambda p, x: self.optional_positive(p, x, "s"),
+        })
+        if ts["mode"] == "fixed" and "fixed" not in ts_given:
+            self.error("integration.time_step.fixed", "required when mode is \"fixed\"; give the time step in s")
+        if ts["mode"] == "adaptive" and "fixed" in ts_given:
+            self.error("integration.time_step.fixed", "only used when mode is \"fixed\"; set \"mode\": \"fixed\" "
+                                                      "or remove it")
+            ts["fixed"] = None
+        if ts["initial"] and ts["max"] and ts["initial"] > ts["max"]:
+            self.error("integration.time_step.initial", f"must not exceed max ({ts['max']:g} s), got {ts['initial']:g}")
+        out["time_step"] = ts
+        return out
+
+    # ---- patches --------------------------------------------------------------------------------
+    def patches(self, raw, present):
+        if not present:
+            self.error("patches", "required section is missing; add at least one patch of type \"solid\"")
+            return {}
+        if not isinstance(raw, dict):
+            self.error("patches", f"expected an object {{\"name\": {{...}}, ...}}, got {_show(raw)}")
+            return {}
+        for key in getattr(raw, "duplicates", ()):
+            self.error(f"patches.{key}", "given more than once; rename one")
+        out = {name: self.patch(f"patches.{name}", p) for name, p in raw.items()}
+        if not any(p.get("type") == "solid" for p in out.values()):
+            self.error("patches", "at least one patch of type \"solid\" is required (the walls that hold the fluid)")
+        return out
+
+    def patch(self, path, raw):
+        every = tuple(CASE_DEFAULTS["patch"]) + tuple(f for fs in _GEOMETRY_FIELDS.values() for f in fs)
+        raw = self.obj(path, raw, tuple(dict.fromkeys(every)), unsupported=("velocity", "oscillation")) or {}
+        kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface")) if "type" in raw else None
+        geometry = self.choice(f"{path}.geometry", raw["geometry"], tuple(GEOMETRIES)) if "geometry" in raw else None
+        for key in ("type", "geometry"):
+            if key not in raw:
+                self.error(f"{path}.{key}", "required field is missing")
+        if geometry and self.d not in GEOMETRIES[geometry]:
+            names = [f"{g!r}" for g, ds in GEOMETRIES.items() if self.d in ds]
+            dims = ", ".join(names[:-1]) + " or " + names[-1]
+            self.error(f"{path}.geometry", f"{geometry!r} is not available in {self.d}D; use {dims}")
+            geometry = None
+        own = _GEOMETRY_FIELDS.get(geometry, ())
+        for key in raw:
+            if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
+                self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
+        if kind == "free_surface":
+            for key in ("wall", "wall_velocity"):
+                if key in raw:
+                    self.error(f"{path}.{key}", "only solid patches have walls; remove it")
+
+        out = {"type": kind, "geometry": geometry}
+        if geometry in ("polyline", "triangle", "quad"):
+            out["points"] = self.patch_points(f"{path}.points", raw, geometry)
+            if geometry == "polyline":
+                pts = out["points"]
+                out["closed"] = (self.boolean(f"{path}.closed", raw["closed"]) if "closed" in raw
+                                 else bool(pts) and pts[0] == pts[-1])
+        elif geometry == "box":
+            for key in ("min", "max"):
+                out[key] = self.vector(f"{path}.{key}", raw[key]) if key in raw else None
+                if key not in raw:
+                    self.error(f"{path}.{key}", "required for geometry 'box'")
+            if out["min"] and out["max"] and not all(a < b for a, b in zip(out["min"], out["max"])):
+                self.error(f"{path}.max", f"must be greater than min in every coordinate "
+                                          f"(min = {out['min']}, max = {out['max']})")
+        elif geometry == "mesh":
+            out["file"] = self.mesh_file(f"{path}.file", raw)
+            out["scale"] = self.number(f"{path}.scale", raw["scale"], gt=0) if "scale" in raw else 1.0
+        checks = {
+            "translate": self.vector,
+            "rotate": lambda p, x: None if x is None else self.rotation(p, x),
+            "wall": lambda p, x: self.choice(p, x, ("no_slip", "free_slip")),
+            "wall_velocity": self.vector,
+            "probes": self.points,
+        }
+        for key, check in checks.items():
+            sub = f"{path}.{key}"
+            out[key] = check(sub, raw[key]) if key in raw else self.default(CASE_DEFAULTS["patch"][key])
+        if kind != "solid":
+            out["wall"] = out["wall_velocity"] = None
+        return out
+
+    def patch_points(self, path, raw, geometry):
+        if "points" not in raw:
+            self.error(path, f"required for geometry {geometry!r}")
+            return None
+        pts = self.points(path, raw["points"], at_least=2, exactly=_POINT_COUNTS.get(geometry))
+        for i in range(1, len(pts or ())):
+            if pts[i] == pts[i - 1]:
+                self.error(f"{path}[{i}]", f"repeats the previous point {pts[i]}; remove it")
+        return pts
+
+    def mesh_file(self, path, raw):
+        if "file" not in raw:
+            self.error(path, "required for geometry 'mesh' (an STL or OBJ file)")
+            return None
+        name = self.string(path, raw["file"])
+        if name is None:
+            return None
+        full = os.path.normpath(os.path.join(self.base_dir, os.path.expanduser(name)))
+        if not os.path.isfile(full):
+            self.error(path, f"file not found: {full} (relative paths start at the case file's folder)")
+            return None
+        return full
+
+    def rotation(self, path, x):
+        if self.d == 2:
+            if not _is_number(x):
+                self.error(path, f"expected an angle in degrees (2D), got {_show(x)}")
+                return None
+            return self.number(path, x)
+        if not isinstance(x, dict):
+            self.error(path, f"expected {{\"axis\": [x, y, z], \"angle\": degrees}} (3D), got {_show(x)}")
+            return None
+        x = self.obj(path, x, ("axis", "angle")) or {}
+        for key in ("axis", "angle"):
+            if key not in x:
+                self.error(f"{path}.{key}", "required field is missing")
+        axis = self.vector(f"{path}.axis", x["axis"]) if "axis" in x else None
+        if axis is not None and not any(axis):
+            self.error(f"{path}.axis", "must be non-zero")
+            axis = None
+        angle = self.number(f"{path}.angle", x["angle"]) if "angle" in x else None
+        return None if axis is None or angle is None else {"axis": axis, "angle": angle}
+
