@@ -17,6 +17,8 @@ from greenwater.operators import (
     weight,
 )
 from greenwater.poisson import SOLVERS, Boundary, PoissonProblem, PoissonSolution, SolverError
+from greenwater.case import CaseError, load_case, validate_case
+from greenwater.simulation import KINDS, Simulation
 
 __all__ = [
     "__version__",
@@ -37,4 +39,9 @@ __all__ = [
     "SolverError",
     "SOLVERS",
     "clouds",
+    "Simulation",
+    "KINDS",
+    "CaseError",
+    "load_case",
+    "validate_case",
 ]

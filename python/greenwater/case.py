@@ -14,7 +14,7 @@ free-surface detection, divergence damping, output) are added with the thesis's 
 =================================  =============================================================
 field                              meaning [default]
 =================================  =============================================================
-name                               prefix of the output files [the case file's stem]
+name                               prefix of the output files [the file stem; for case.json its folder]
 description                        free text [""]
 dimensions                         2 or 3 (required)
 precision                          "single" | "double" ["double"]
@@ -165,6 +165,8 @@ def load_case(path) -> dict:
     except OSError as e:
         raise CaseError([f"cannot read the case file: {e.strerror}"], source=path) from None
     stem = os.path.splitext(os.path.basename(path))[0]
+    if stem == "case":  # cases/<name>/case.json: the folder names the case
+        stem = os.path.basename(os.path.dirname(os.path.abspath(path))) or stem
     try:
         return validate_case(raw, base_dir=os.path.dirname(os.path.abspath(path)), default_name=stem)
     except CaseError as e:

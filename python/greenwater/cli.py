@@ -4,6 +4,7 @@
     greenwater study bvp [--output DIR] [--quick]          thesis §5.1.2 boundary value problems and charts
     greenwater bench operators [--sizes ...]               neighbour search and operator throughput
     greenwater bench poisson [--sizes ...]                 BVP operator products and Krylov time-to-solution
+    greenwater run CASE.json [--output DIR] [--until T]    run a case file (progress bar, results folder)
     greenwater info                                        version, backends, threads
 """
 
@@ -43,13 +44,17 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv else 2
+    if argv[0] == "run":
+        from greenwater.run_case import main as run_main
+
+        return run_main(argv[1:])
     if argv[0] == "info":
         import greenwater
 
         print(json.dumps(greenwater.build_info(), indent=2))
         return 0
     if argv[0] not in _COMMANDS:
-        print(f"greenwater: unknown command {argv[0]!r}; choose one of: {', '.join(_COMMANDS)}, info", file=sys.stderr)
+        print(f"greenwater: unknown command {argv[0]!r}; choose one of: run, {', '.join(_COMMANDS)}, info", file=sys.stderr)
         return 2
     return _run(argv[0], argv[1:])
 

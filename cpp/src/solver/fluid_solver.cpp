@@ -101,6 +101,7 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   wall_weight_ = pbd_wall_weight<Dim, Real>(delta_, Real(st.pbd_radius) * delta_);
   density_.assign(static_cast<std::size_t>(n_fluid_), rest_density_);
   free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
+  free_surface_normal_.assign(static_cast<std::size_t>(n_fluid_), VecT::Zero());
 }
 
 template <int Dim, class Real>
@@ -156,7 +157,7 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
 }
 
 template <int Dim, class Real>
-StepReport FluidSolver<Dim, Real>::step() {
+StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   const SolverSettings& st = settings_;
   PhaseTimer timer{phase_times_};
   StepReport rep;
@@ -170,6 +171,7 @@ StepReport FluidSolver<Dim, Real>::step() {
     compact(velocity_previous_, o);
     compact(density_, o);
     compact(free_surface_, o);
+    compact(free_surface_normal_, o);
   }
 
   // ---- steps 1-4: boundary points ----
@@ -188,7 +190,7 @@ StepReport FluidSolver<Dim, Real>::step() {
   for (Index i = 0; i < nf; ++i) cloud_.kind[i] = free_surface_[i] ? PointKind::free_surface : PointKind::fluid;
   timer.lap(Phase::free_surface);
 
-  const Real dt = choose_time_step(ops->neighbours());
+  const Real dt = Real(std::min(double(choose_time_step(ops->neighbours())), max_dt));
 
   // ---- steps 8-9: viscous term, divergence, PPE right-hand side ----
   std::vector<VecT> lap_u(static_cast<std::size_t>(n), VecT::Zero());
@@ -227,14 +229,20 @@ StepReport FluidSolver<Dim, Real>::step() {
       val[i] = rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
     });
   }
+  const Real offset = Real(st.free_surface_offset) * delta_;
   for (Index i = 0; i < nf; ++i)
-    if (free_surface_[i]) bc.kind[i] = BoundaryCondition::dirichlet;  // (3.53), p = p_air = 0
+    if (free_surface_[i]) {  // (3.53), p = p_air = 0 at the surface, offset beyond the point
+      bc.kind[i] = BoundaryCondition::dirichlet;
+      const Real load = -free_surface_normal_[i].dot(gravity_);
+      values[i] = rho * offset * std::max(Real(0), load);
+    }
   const Real lb = Real(st.lambda_b);
   for (Index b = nf; b < n; ++b) {
     const Index p = cloud_.parent[b];
     const VecT nrm = cloud_.normal[b];
-    if (free_surface_[p]) {  // the wall under a free-surface point: at the air pressure
+    if (free_surface_[p]) {  // the wall under a free-surface point: at its parent's pressure
       bc.kind[b] = BoundaryCondition::dirichlet;
+      values[b] = values[p];
       continue;
     }
     bc.kind[b] = BoundaryCondition::neumann;
@@ -286,7 +294,7 @@ StepReport FluidSolver<Dim, Real>::step() {
   // ---- step 10: Krylov solve, warm-started from the last pressure ----
   std::vector<Real> p(cloud_.pressure);
   for (Index i = 0; i < n; ++i)
-    if (bc.kind[i] == BoundaryCondition::dirichlet) p[i] = 0;
+    if (bc.kind[i] == BoundaryCondition::dirichlet) p[i] = values[i];
   krylov::Control control;
   control.tolerance = st.max_error;
   control.max_iterations = st.max_iterations;
@@ -369,7 +377,19 @@ StepReport FluidSolver<Dim, Real>::step() {
     ops->jacobian(lw.gradient, u_all.data(), jac.data());
     for (Index i = 0; i < nf; ++i) {
       cloud_.position[i] = fluid[i];
-      if (st.pbd_velocity_update && !free_surface_[i]) cloud_.velocity[i] += jac[i] * (fluid[i] - advected[i]);
+      const VecT shift = fluid[i] - advected[i];
+      if (st.pbd_velocity_update && !free_surface_[i]) cloud_.velocity[i] += jac[i] * shift;
+      // A correction against the point's motion also takes back the velocity that motion needed
+      // (as position-based fluids set v = dx/dt), at most down to rest: a point held in place by
+      // its neighbours (next to a corner) does not keep a velocity it never realises. Corrections
+      // along or across the motion leave the velocity alone (no energy is added).
+      VecT& u = cloud_.velocity[i];
+      const Real speed = u.norm();
+      if (speed > Real(0)) {
+        const VecT e = u / speed;
+        const Real back = shift.dot(e) / dt;
+        if (back < Real(0)) u += std::max(back, -speed) * e;
+      }
     }
   }
   enforce_walls(x_start);  // the boundary points stay in the cloud until the next step, for output
@@ -415,6 +435,7 @@ Index FluidSolver<Dim, Real>::remove_outside() {
   compact(velocity_previous_, keep);
   compact(density_, keep);
   compact(free_surface_, keep);
+  compact(free_surface_normal_, keep);
   n_fluid_ = static_cast<Index>(keep.size());
   removed_total_ += removed;
   return removed;

@@ -33,6 +33,8 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   const Real limit = Real(settings_.free_surface_threshold) * vd;
   const Real r2 = Real(settings_.scan_radius * settings_.scan_radius) * delta_ * delta_;
   free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
+  free_surface_normal_.assign(static_cast<std::size_t>(n_fluid_), VecT::Zero());
+  VecT* fsn = free_surface_normal_.data();
   const NeighbourLists& nb = ops.neighbours();
   const Index* off = nb.offsets.data();
   const Index* idx = nb.indices.data();
@@ -84,6 +86,7 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
     }
     if (!is_void) return;
     fs[i] = 1;
+    fsn[i] = n;
   });
 }
 

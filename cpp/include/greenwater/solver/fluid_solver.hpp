@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -60,7 +61,7 @@ class FluidSolver {
   ~FluidSolver();
 
   /// Advances one time step (adaptive or fixed); returns what it did.
-  StepReport step();
+  StepReport step(double max_dt = std::numeric_limits<double>::infinity());
   /// Advances with steps that end exactly at `time` (the last step shortened) or at the first
   /// step beyond it when the fixed step does not divide the interval.
   double time() const { return time_; }
@@ -106,6 +107,7 @@ class FluidSolver {
   Index n_fluid_ = 0;
   std::vector<VecT> velocity_previous_;  // u_{n-1} of the fluid points
   std::vector<std::uint8_t> free_surface_;
+  std::vector<VecT> free_surface_normal_;  // n_i = -B_i o_i / |B_i o_i| of free-surface points
   double time_ = 0, dt_previous_ = 0;
   Index steps_ = 0, removed_total_ = 0;
   Real delta_, h_, rest_density_ = 1, wall_weight_ = 1;

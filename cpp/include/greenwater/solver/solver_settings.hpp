@@ -48,6 +48,10 @@ struct SolverSettings {
   // ---- free surface (§3.5) ----
   double free_surface_threshold = 0.5;  // lambda_FS of (3.47)
   double scan_radius = 0.8;             // R / Delta of the scan sphere (§3.5.2)
+  // Where p = p_air holds, in units of Delta beyond the free-surface points along their normal:
+  // each point stands for a cell, so the surface lies Delta/2 beyond the outermost points; the
+  // Dirichlet value is the hydrostatic extrapolation p_i = rho s Delta max(0, n.(a_i - f)) (0: p_i = 0).
+  double free_surface_offset = 0.5;
 
   // ---- boundary points (§3.4.2) ----
   double projection_distance = 1.0;     // fluid points closer than this (x Delta) to a wall are projected

@@ -1,0 +1,267 @@
+"""A simulation: a validated case (appendix J), its geometry and initial fill, the flow solver of
+thesis §4.1, probes and output.
+
+    sim = gw.Simulation.from_file("cases/dam_break_2d/case.json")
+    sim.run(until=1.0, output="results/dam_break")      # VTU/PVD, probes.csv, log.csv, summary.json
+    sim.probes["p0"]                                      # numpy arrays, also during a run
+    sim.positions, sim.velocities, sim.pressures         # the current fluid state
+
+or built in a script: ``gw.Simulation(dimensions=2, fluid={...}, resolution={...}, patches={...})``
+with the same fields as the JSON file.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time as _time
+
+import numpy as np
+
+from greenwater import _core
+from greenwater.case import CaseError, load_case, validate_case
+from greenwater.geometry import build_patch, flood_fill, world_bounds
+
+#: Point kinds written to the ``kind`` output field (thesis table 2.1, §3.5).
+KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "free_surface"}
+
+_LOG_FIELDS = ("time", "dt", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
+               "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
+
+
+def solver_settings(case: dict) -> dict:
+    """The core solver's settings from a validated case."""
+    integ, ts = case["integration"], case["integration"]["time_step"]
+    ps, pbd = case["pressure_solver"], case["reordering"]
+    s = dict(
+        spacing=case["resolution"]["spacing"], compact_radius=case["resolution"]["compact_radius"],
+        density=case["fluid"]["density"], viscosity=case["fluid"]["viscosity"], gravity=list(case["gravity"]),
+        velocity_scheme=integ["velocity"], position_order=integ["position"],
+        fixed_time_step=ts["mode"] == "fixed", time_step=ts["fixed"] or 0.0, cfl=ts["cfl"],
+        min_distance=ts["min_distance"], max_time_step=ts["max"] if ts["max"] else math.inf,
+        initial_time_step=ts["initial"] or 0.0,
+        solver=ps["solver"], max_iterations=ps["max_iterations"], max_error=ps["max_error"],
+        jacobi=ps["preconditioner"] == "jacobi",
+        lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
+        lambda_b=case["divergence_damping"]["lambda_b"],
+        free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
+        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"],
+    )
+    if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
+        s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
+    return s
+
+
+class Simulation:
+    """One case, ready to run. See the module docstring."""
+
+    def __init__(self, case: dict | None = None, *, base_dir=".", name: str | None = None, **fields):
+        raw = dict(case or {})
+        raw.update(fields)
+        if name is not None:
+            raw["name"] = name
+        self.case = validate_case(raw, base_dir=base_dir, default_name=raw.get("name", "case"))
+        self._setup()
+
+    @classmethod
+    def from_file(cls, path) -> "Simulation":
+        """Reads and validates a JSON case file (errors name the file and the field)."""
+        self = cls.__new__(cls)
+        self.case = load_case(path)
+        self._setup()
+        return self
+
+    # ---- set-up -----------------------------------------------------------------------------------------
+    def _setup(self):
+        c = self.case
+        if c["device"] == "gpu":
+            raise CaseError(["device: the flow solver runs on the CPU (OpenMP) in this version; "
+                             "set \"device\" to \"cpu\" or \"auto\""])
+        self.dimensions = d = c["dimensions"]
+        self.dtype = np.float32 if c["precision"] == "single" else np.float64
+        self.name = c["name"]
+        self.spacing = c["resolution"]["spacing"]
+        patches = [build_patch(n, spec, d, self.dtype) for n, spec in c["patches"].items()]
+        lo, hi = world_bounds(c)
+        if c["domain"]["min"] is not None:
+            lo = np.maximum(lo, c["domain"]["min"])
+            hi = np.minimum(hi, c["domain"]["max"])
+        pad = 2 * self.spacing
+        try:
+            points, offsets, regions = flood_fill(patches, self.spacing, lo - pad, hi + pad,
+                                                  c["fluid"]["flood_points"], d, self.dtype)
+        except ValueError as e:
+            raise CaseError([f"fluid.flood_points: {e}"]) from None
+        if len(points) == 0:
+            raise CaseError(["fluid.flood_points: the flood fill produced no fluid points; move the flood points "
+                             "into the region the patches enclose or reduce resolution.spacing"])
+        self.initial_points = len(points)
+        self.regions = len(offsets) - 1
+        solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] == "solid"]
+        walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
+                 for n, _ in solids]
+        cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
+        try:
+            self._solver = cls(solver_settings(c), [p for _, p in solids], walls, points,
+                               np.asarray(c["fluid"]["initial_velocity"], self.dtype))
+        except ValueError as e:
+            raise CaseError([str(e)]) from None
+        self.probe_names = list(c["probe_names"])
+        self.wave_probe_names = list(c["wave_probe_names"])
+        self._probe_points = np.asarray(c["probes"], self.dtype).reshape(-1, d)
+        self._wave_points = np.asarray(c["wave_probes"], self.dtype).reshape(-1, d)
+        self._series = {k: [] for k in ["time", *self.probe_names, *self.wave_probe_names]}
+        self.log = {k: [] for k in _LOG_FIELDS}
+        self.initial_volume = self._solver.fluid_volume()
+        self.output_seconds = 0.0
+        self.wall_seconds = 0.0
+        self.finished = False
+        self._sample()
+
+    # ---- state ------------------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        return self._solver.time
+
+    @property
+    def steps(self) -> int:
+        return self._solver.steps
+
+    def state(self) -> dict:
+        """Copies of the last step's points, fluid first then boundary points: position, velocity,
+        acceleration, pressure, kind (see KINDS) and fluid_size."""
+        return self._solver.state()
+
+    @property
+    def positions(self) -> np.ndarray:
+        s = self._solver.state()
+        return s["position"][: s["fluid_size"]]
+
+    @property
+    def velocities(self) -> np.ndarray:
+        s = self._solver.state()
+        return s["velocity"][: s["fluid_size"]]
+
+    @property
+    def pressures(self) -> np.ndarray:
+        s = self._solver.state()
+        return s["pressure"][: s["fluid_size"]]
+
+    @property
+    def probes(self) -> dict:
+        """Probe time series sampled every step: "time", pressure probes p0.. [Pa], wave probes w0.. [m]."""
+        return {k: np.asarray(v, float) for k, v in self._series.items()}
+
+    def sample_pressure(self, points) -> np.ndarray:
+        """Pressure interpolated at arbitrary points (Shepard, eq. 3.4); 0 where no fluid is within h."""
+        return self._solver.sample_pressure(np.asarray(points, self.dtype).reshape(-1, self.dimensions))
+
+    def phase_times(self) -> dict:
+        t = dict(self._solver.phase_times())
+        t["output"] = self.output_seconds
+        return t
+
+    def fluid_volume(self) -> float:
+        return self._solver.fluid_volume()
+
+    def _sample(self):
+        self._series["time"].append(self.time)
+        if len(self._probe_points):
+            for name, v in zip(self.probe_names, self._solver.sample_pressure(self._probe_points)):
+                self._series[name].append(float(v))
+        if len(self._wave_points):
+            for name, v in zip(self.wave_probe_names, self._solver.wave_elevation(self._wave_points)):
+                self._series[name].append(float(v))
+
+    def _snapshot(self, writer):
+        s = self._solver.state()
+        writer.snapshot(self.time, s["position"], {"velocity": s["velocity"], "pressure": s["pressure"],
+                                                   "kind": s["kind"].astype(np.int32)})
+
+    # ---- running ----------------------------------------------------------------------------------------
+    def step(self, max_dt: float = math.inf) -> dict:
+        """One time step (at most max_dt long); returns the step's log row."""
+        t0 = _time.perf_counter()
+        row = self._solver.step(max_dt)
+        self.wall_seconds += _time.perf_counter() - t0
+        self._sample()
+        for k in _LOG_FIELDS:
+            self.log[k].append(row[k])
+        return row
+
+    def run(self, until: float | None = None, output=None, progress: bool | None = None, callback=None,
+            max_steps: int | None = None) -> dict:
+        """Runs to ``until`` (default: the case's end_time), writing results to ``output`` (a folder; None:
+        nothing written) as it goes. ``callback(sim, row)`` is called after every step. Returns the summary
+        (also written to summary.json), whose ``finished`` is False if the run stopped early."""
+        from greenwater.output import ResultWriter
+        from greenwater.progress import ProgressBar
+
+        end = until if until is not None else self.case["end_time"]
+        if end is None:
+            raise ValueError("no end time: pass until=... or set end_time in the case")
+        if end <= self.time:
+            raise ValueError(f"until={end} is not after the current time {self.time}")
+        interval = self.case["output"]["interval"]
+        writer = None
+        if output is not None:
+            writer = ResultWriter(output, self.name, self.dimensions, self.probe_names, self.wave_probe_names)
+            self._snapshot(writer)
+        bar = ProgressBar(end, enabled=sys.stderr.isatty() if progress is None else progress, start_time=self.time)
+        next_output = self.time + interval if interval else math.inf
+        start_wall, start_steps, error = _time.perf_counter(), self.steps, None
+        self.finished = False
+        try:
+            while self.time < end - 1e-12 and (max_steps is None or self.steps - start_steps < max_steps):
+                row = self.step(max(end - self.time, 1e-9))
+                t0 = _time.perf_counter()
+                if writer is not None:
+                    writer.probes(self.time, [self._series[n][-1] for n in self.probe_names],
+                                  [self._series[n][-1] for n in self.wave_probe_names])
+                    writer.log({k: row[k] for k in _LOG_FIELDS})
+                    if self.time >= next_output - 1e-12:
+                        self._snapshot(writer)
+                        next_output += interval
+                self.output_seconds += _time.perf_counter() - t0
+                bar.update(self.time, self.steps, f"it={row['iterations']} N={row['fluid_points']}")
+                if callback is not None:
+                    callback(self, row)
+            self.finished = self.time >= end - 1e-12
+        except BaseException as e:  # keep what was written, say why it stopped, then re-raise
+            error = e
+            raise
+        finally:
+            bar.close()
+            summary = self.summary(_time.perf_counter() - start_wall, self.steps - start_steps, error)
+            if writer is not None:
+                if self.finished and (not interval or self._last_snapshot_time(writer) < self.time):
+                    self._snapshot(writer)
+                writer.summary(summary)
+                writer.close()
+            self.last_summary = summary
+        return summary
+
+    @staticmethod
+    def _last_snapshot_time(writer):
+        return writer.snapshots[-1][0] if writer.snapshots else -math.inf
+
+    def summary(self, wall: float, steps: int, error=None) -> dict:
+        vol = np.asarray(self.log["volume"], float)
+        n = np.asarray(self.log["fluid_points"], float)
+        point_steps = float(n[-steps:].sum()) if steps else 0.0
+        return {
+            "name": self.name, "dimensions": self.dimensions, "spacing": self.spacing,
+            "finished": bool(self.finished), "error": None if error is None else f"{type(error).__name__}: {error}",
+            "time": self.time, "steps": int(self.steps), "wall_time": wall,
+            "points": int(self.initial_points), "fluid_points": int(self._solver.fluid_size),
+            "point_steps_per_second": point_steps / wall if wall > 0 else 0.0,
+            "wall_seconds_per_simulated_second": wall / self.time if self.time > 0 else None,
+            "phase_times": self.phase_times(),
+            "volume_initial": self.initial_volume, "volume_final": float(vol[-1]) if len(vol) else self.initial_volume,
+            "volume_drift": float(vol[-1] / self.initial_volume - 1) if len(vol) else 0.0,
+            "volume_drift_max": float(np.max(np.abs(vol / self.initial_volume - 1))) if len(vol) else 0.0,
+            "points_removed": int(self._solver.total_removed),
+            "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
+            "threads": _core.openmp_threads(),
+        }
