@@ -85,11 +85,13 @@ def build_patch(name: str, spec: dict, dimensions: int, dtype=np.float64):
     return patch
 
 
-def world_bounds(case: dict):
-    """Bounding box of every patch in world coordinates."""
+def world_bounds(case: dict, types=("solid", "free_surface")):
+    """Bounding box of the patches of the given types, in world coordinates."""
     d = case["dimensions"]
     lo, hi = np.full(d, np.inf), np.full(d, -np.inf)
     for spec in case["patches"].values():
+        if spec["type"] not in types:
+            continue
         v, _ = patch_arrays(spec, d)
         v = v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float)
         lo, hi = np.minimum(lo, v.min(axis=0)), np.maximum(hi, v.max(axis=0))

@@ -87,9 +87,13 @@ class Simulation:
         if c["domain"]["min"] is not None:
             lo = np.maximum(lo, c["domain"]["min"])
             hi = np.minimum(hi, c["domain"]["max"])
-        pad = 2 * self.spacing
+        # The lattice's cell faces line up with the lowest patch coordinate (a box tank's walls), and
+        # the box spans a whole number of cells, so an L x H tank holds (L/Delta)(H/Delta) points.
+        wall_lo, _ = world_bounds(c, types=("solid",))
+        lo = wall_lo - self.spacing * np.ceil((wall_lo - lo) / self.spacing + 2)
+        hi = lo + np.ceil((hi - lo) / self.spacing + 2) * self.spacing
         try:
-            points, offsets, regions = flood_fill(patches, self.spacing, lo - pad, hi + pad,
+            points, offsets, regions = flood_fill(patches, self.spacing, lo, hi,
                                                   c["fluid"]["flood_points"], d, self.dtype)
         except ValueError as e:
             raise CaseError([f"fluid.flood_points: {e}"]) from None

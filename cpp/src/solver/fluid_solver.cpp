@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -198,9 +200,26 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   std::vector<VecT> grad_div(static_cast<std::size_t>(n), VecT::Zero());
   Real* ud = reinterpret_cast<Real*>(cloud_.velocity.data());
   Real* ld = reinterpret_cast<Real*>(lap_u.data());
+  std::vector<std::uint8_t> lq(static_cast<std::size_t>(n));
   for (int a = 0; a < Dim; ++a)
     ops->laplacian(LaplacianVariant::sum, lw, StridedSpan<const Real>{ud + a, n, Dim}, StridedSpan<Real>{ld + a, n, Dim},
-                   nullptr);  // (3.36) per component
+                   lq.data());  // (3.36) per component
+  // Where the Laplacian's normalising sum is degenerate, (3.36) is undefined: no viscous force on
+  // such a point; where it is nearly so (all neighbours on one side, a jet tip) (3.36) is unbounded:
+  // |lap u| is capped at 4 d c_max / Delta^2 (c_max the largest relative speed to a neighbour),
+  // above anything a resolved velocity field has (a regular lattice gives at most 2 d c_max / Delta^2).
+  for (Index i = 0; i < nf; ++i) {
+    if (lq[i] & (stencil_isolated | stencil_degenerate | stencil_ill_conditioned)) {
+      lap_u[i] = VecT::Zero();
+      continue;
+    }
+    Real cmax = 0;
+    const NeighbourLists& l = ops->neighbours();
+    for (Index k = l.offsets[i]; k < l.offsets[i + 1]; ++k) cmax = std::max(cmax, (cloud_.velocity[i] - cloud_.velocity[l.indices[k]]).norm());
+    const Real bound = Real(4 * Dim) * cmax / (delta_ * delta_);
+    const Real m = lap_u[i].norm();
+    if (m > bound) lap_u[i] *= bound / m;
+  }
   ops->divergence(lw.gradient, cloud_.velocity.data(), div.data());  // (3.23)
   ops->gradient(lw.gradient, StridedSpan<const Real>{div.data(), n, 1}, grad_div.data());
 
@@ -315,12 +334,23 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   // ---- steps 11-12: pressure gradient (3.10) and momentum (3.77), table 3.1 ----
   std::vector<VecT> grad_p(static_cast<std::size_t>(n));
   ops->gradient(lw.gradient, StridedSpan<const Real>{p.data(), n, 1}, grad_p.data());
+  // A point whose gradient stencil is ill-conditioned (all neighbours nearly on a line or plane:
+  // the tip of a jet, a droplet) gets no pressure force: it flies ballistically. Its ridge-
+  // regularised gradient is bounded but can still be orders of magnitude off.
+  std::vector<std::uint8_t> gq(static_cast<std::size_t>(n));
+  ops->renormalisation(lw.gradient, nullptr, nullptr, nullptr, nullptr, gq.data());
+  for (Index i = 0; i < nf; ++i)
+    if (gq[i] & (stencil_isolated | stencil_ill_conditioned)) grad_p[i] = VecT::Zero();
   std::vector<VecT> u_old(cloud_.velocity.begin(), cloud_.velocity.begin() + nf);
   std::vector<VecT> a_old(cloud_.acceleration.begin(), cloud_.acceleration.begin() + nf);
   const bool history = steps_ > 0;
   const double rt = history && dt_previous_ > 0 ? double(dt) / dt_previous_ : 1.0;
   for (Index i = 0; i < nf; ++i) {
     const VecT a = -grad_p[i] / rho + nu * lap_u[i] + gravity_;  // (3.77)
+    if (std::getenv("GW_DEBUG") && a.norm() > Real(1e4))
+      std::fprintf(stderr, "point %d: grad_p %g %g lap_u %g %g p %g neighbours %d quality %d\n", int(i), double(grad_p[i][0]),
+                   double(grad_p[i][1]), double(lap_u[i][0]), double(lap_u[i][1]), double(p[i]),
+                   int(nb.offsets[i + 1] - nb.offsets[i]), int(gq[i]));
     VecT un;
     if (!history || st.velocity_scheme == VelocityScheme::bdf1) {
       un = u_old[i] + dt * a;
