@@ -51,7 +51,7 @@ SolverSettings settings_of(const py::dict& d) {
                                 "position_order", "fixed_time_step", "time_step", "cfl", "min_distance",
                                 "max_time_step", "initial_time_step", "max_growth", "solver", "max_iterations",
                                 "max_error", "jacobi", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
-                                "lambda_b", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
+                                "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
                                 "pbd_relaxation", "pbd_velocity_update", "domain_lo", "domain_hi"};
   for (auto item : d) {
@@ -88,6 +88,7 @@ SolverSettings settings_of(const py::dict& d) {
   s.lambda_b = get(d, "lambda_b", s.lambda_b);
   s.free_surface_threshold = get(d, "free_surface_threshold", s.free_surface_threshold);
   s.scan_radius = get(d, "scan_radius", s.scan_radius);
+  s.detect_free_surface = get(d, "detect_free_surface", s.detect_free_surface);
   s.free_surface_offset = get(d, "free_surface_offset", s.free_surface_offset);
   s.projection_distance = get(d, "projection_distance", s.projection_distance);
   s.merge_distance = get(d, "merge_distance", s.merge_distance);

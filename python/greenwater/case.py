@@ -45,6 +45,8 @@ resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 
 reordering.iterations              PBD iterations, integer >= 0 [7]
 reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
 reordering.compression             allowed compression factor, > 0 [1.0]
+free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
+                                   equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
 free_surface.scan_radius           scan-sphere radius R / spacing (section 3.5.2), 0 < x < 1 [0.8]
 divergence_damping.lambda_c        eq. (3.70), >= 0 [1.0]
@@ -106,7 +108,7 @@ CASE_DEFAULTS = {
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0},
-    "free_surface": {"threshold": 0.5, "scan_radius": 0.8},
+    "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
     "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
@@ -369,6 +371,7 @@ class _Validator:
             "compression": lambda p, x: self.number(p, x, gt=0),
         })
         case["free_surface"], _ = self.section("free_surface", raw.get("free_surface", {}), {
+            "detect": lambda p, x: self.boolean(p, x),
             "threshold": lambda p, x: self.number(p, x, gt=0, lt=1),
             "scan_radius": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
         })

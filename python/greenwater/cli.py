@@ -5,6 +5,7 @@
     greenwater bench operators [--sizes ...]               neighbour search and operator throughput
     greenwater bench poisson [--sizes ...]                 BVP operator products and Krylov time-to-solution
     greenwater run CASE.json [--output DIR] [--until T]    run a case file (progress bar, results folder)
+    greenwater validate CASE|all [--quick] [--output DIR]  flow-solver validation cases and their charts
     greenwater info                                        version, backends, threads
 """
 
@@ -44,6 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)
         return 0 if argv else 2
+    if argv[0] == "validate":
+        from greenwater.validation.cases import main as validate_main
+
+        return validate_main(argv[1:])
     if argv[0] == "run":
         from greenwater.run_case import main as run_main
 
@@ -54,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(greenwater.build_info(), indent=2))
         return 0
     if argv[0] not in _COMMANDS:
-        print(f"greenwater: unknown command {argv[0]!r}; choose one of: run, {', '.join(_COMMANDS)}, info", file=sys.stderr)
+        print(f"greenwater: unknown command {argv[0]!r}; choose one of: run, validate, {', '.join(_COMMANDS)}, info", file=sys.stderr)
         return 2
     return _run(argv[0], argv[1:])
 

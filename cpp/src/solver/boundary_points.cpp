@@ -83,7 +83,8 @@ void FluidSolver<Dim, Real>::generate_boundary_points() {
     for (std::size_t p = 0; p < patches_.size(); ++p)
       for (int k = 0; k < Dim; ++k) {
       const CP& c = hits[p][static_cast<std::size_t>(k * nf + i)];
-      if (!c.found()) continue;
+      // a point (almost) on the wall gives no usable one-sided difference (3.58): no projection
+      if (!c.found() || c.distance < Real(0.05) * delta_) continue;
       bool near = false;
       for (int o = 0; o < (Dim == 2 ? 9 : 27) && !near; ++o) {
         const int s0 = o % 3 - 1, s1 = (o / 3) % 3 - 1, s2 = Dim == 3 ? o / 9 - 1 : 0;

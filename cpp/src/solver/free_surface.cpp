@@ -48,6 +48,7 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   for (const auto& p : patches_) views.push_back(p.view());
   const PatchView<Dim, Real>* pv = views.data();
   const Index np = static_cast<Index>(views.size());
+  if (!settings_.detect_free_surface) return;
   parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
     if (off[i + 1] - off[i] < Dim + 1 || (q[i] & stencil_isolated)) {
       fs[i] = 1;

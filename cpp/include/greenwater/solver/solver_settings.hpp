@@ -46,6 +46,7 @@ struct SolverSettings {
   double lambda_b = 1.0;            // boundary feedback of (3.75)
 
   // ---- free surface (§3.5) ----
+  bool detect_free_surface = true;      // false: a confined flow (all-Neumann pressure equation, §5.2)
   double free_surface_threshold = 0.5;  // lambda_FS of (3.47)
   double scan_radius = 0.8;             // R / Delta of the scan sphere (§3.5.2)
   // Where p = p_air holds, in units of Delta beyond the free-surface points along their normal:

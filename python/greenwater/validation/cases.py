@@ -1,0 +1,266 @@
+"""The validation cases of the flow solver (issue 4), each ending with its comparison chart and one
+line of figures (error against the reference, wall time, points, steps, point-steps per second).
+
+    greenwater validate still_water|dam_break|lobovsky|cavity|determinism|all [--quick] [--output DIR]
+
+``--quick`` runs the coarse versions the default test suite also runs; without it, the documented
+resolutions (minutes to tens of minutes on 2 cores). Case files live in ``cases/``; the functions
+here vary their resolution and extract the comparisons.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+G = 9.81
+
+
+def _repo() -> Path:
+    for start in (Path.cwd(), Path(__file__).resolve()):
+        for d in [start, *start.parents]:
+            if (d / "pyproject.toml").exists() and (d / "cases").is_dir():
+                return d
+    raise FileNotFoundError("cases/ not found: run from the greenwater repository")
+
+
+def load(name: str) -> dict:
+    with open(_repo() / "cases" / name / "case.json", encoding="utf-8") as f:
+        return json.load(f)
+
+
+def _simulation(case: dict, name: str):
+    import greenwater as gw
+
+    return gw.Simulation(copy.deepcopy(case), base_dir=str(_repo() / "cases"), name=name)
+
+
+def _figures(label: str, sim, wall: float, **errors) -> dict:
+    steps = max(sim.steps, 1)
+    n = np.asarray(sim.log["fluid_points"], float)
+    rec = {"case": label, "points": int(sim.initial_points), "steps": int(sim.steps), "wall_time_s": wall,
+           "point_steps_per_second": float(n.sum() / wall) if wall > 0 else 0.0,
+           "wall_s_per_simulated_s": wall / sim.time if sim.time > 0 else None, **errors}
+    text = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in rec.items() if k != "case")
+    print(f"{label}: {text}", flush=True)
+    del steps
+    return rec
+
+
+# ---- still water -------------------------------------------------------------------------------------------
+def still_water(out: Path, dimensions: int = 2, spacing: float | None = None, until: float = 2.0) -> dict:
+    """Hydrostatic tank: probe pressure against rho g h (h below the measured free surface), the largest
+    spurious speed against sqrt(g H), volume drift, points lost."""
+    case = load(f"still_water_{dimensions}d")
+    if spacing:
+        case["resolution"]["spacing"] = spacing
+    sim = _simulation(case, f"still_water_{dimensions}d")
+    t0 = time.perf_counter()
+    sim.run(until=until, output=out / f"still_water_{dimensions}d", progress=False)
+    wall = time.perf_counter() - t0
+    rho = case["fluid"]["density"]
+    depth = case["patches"]["water"]["points"][0][-1] if dimensions == 2 else case["patches"]["water"]["points"][0][2]
+    probes = np.asarray(case["probes"], float)
+    p = sim.probes
+    last = slice(-max(1, len(p["time"]) // 20), None)  # the last 5 % of the run, averaged
+    errors = []
+    for k, q in enumerate(probes):
+        exact = rho * G * (depth - q[-1])
+        errors.append(float(np.mean(p[f"p{k}"][last]) / exact - 1))
+    speed = np.asarray(sim.log["max_speed"], float)
+    vol = np.asarray(sim.log["volume"], float)
+    rec = _figures(f"still water {dimensions}D", sim, wall,
+                   pressure_error_max=float(max(abs(e) for e in errors)),
+                   spurious_speed_over_sqrt_gH=float(speed[len(speed) // 2:].max() / math.sqrt(G * depth)),
+                   volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))),
+                   points_removed=int(sim.last_summary["points_removed"]))
+    from greenwater.validation.compare import plot_time_series
+
+    series = [(f"p{k} / (rho g h)", p["time"], p[f"p{k}"] / (rho * G * (depth - q[-1]))) for k, q in enumerate(probes)]
+    plot_time_series(series, out / f"still_water_{dimensions}d.png", ylabel="p / (rho g h)",
+                     title=f"Still water {dimensions}D: probe pressure against hydrostatics")
+    return rec
+
+
+# ---- dam break ---------------------------------------------------------------------------------------------
+def _surge_front(sim, a: float):
+    x = sim.positions
+    near = x[:, 1] < 3 * sim.spacing
+    return (x[near, 0].max() + 0.5 * sim.spacing) / a
+
+
+def dam_break(out: Path, ratios=(20, 40), t_end: float = 0.26) -> list:
+    """2D dam break (a = 0.146 m): surge front Z = x/a against T = t sqrt(2 g / a) up to T = 3, against
+    Martin & Moyce (1952) and Koshizuka & Oka (1996), at the given resolutions a / Delta."""
+    from greenwater.validation import compare, reference as ref
+
+    case = load("dam_break_2d")
+    a = 0.146
+    Tm, Zm = ref.martin_moyce_surge_front()
+    Tk, Zk = ref.koshizuka_oka_surge_front()
+    series, records, costs = [], [], []
+    for r in ratios:
+        c = copy.deepcopy(case)
+        c["resolution"]["spacing"] = a / r
+        sim = _simulation(c, f"dam_break_2d_a{r}")
+        T, Z = [], []
+
+        def sample(s, row):
+            T.append(s.time * math.sqrt(2 * G / a))
+            Z.append(_surge_front(s, a))
+
+        t0 = time.perf_counter()
+        sim.run(until=t_end, output=out / f"dam_break_2d_a{r}", progress=False, callback=sample)
+        wall = time.perf_counter() - t0
+        T, Z = np.asarray(T), np.asarray(Z)
+        em = compare.surge_front_error(T, Z, Tm, Zm)
+        ek = compare.surge_front_error(T, Z, Tk, Zk)
+        series.append((f"greenwater a/Δ = {r} ({sim.initial_points} points)", T, Z))
+        records.append(_figures(f"dam break 2D a/Δ={r}", sim, wall, rms_Z_martin_moyce=em["rms"],
+                                max_Z_martin_moyce=em["max_abs"], rms_Z_koshizuka_oka=ek["rms"]))
+        costs.append(("surge front vs Martin & Moyce", wall, em["rms"]))
+        np.savetxt(out / f"dam_break_2d_a{r}" / "surge_front.csv", np.c_[T, Z], delimiter=",", header="T,Z", comments="")
+    compare.plot_surge_front(series, out / "dam_break_2d_surge_front.png")
+    compare.plot_error_vs_cost(costs, out / "dam_break_2d_error_vs_cost.png", ylabel="rms error of Z = x/a")
+    return records
+
+
+# ---- Lobovsky et al. 2014 ----------------------------------------------------------------------------------
+def lobovsky(out: Path, dimensions: int = 2, spacing: float = 0.01, until: float = 0.6) -> dict:
+    """Dam break H = 300 mm against the downstream wall: sensors 1 (3 mm) and 2 (15 mm), peak and
+    impulse, and the oscillation index of the impact signal."""
+    from greenwater.validation import compare, reference as ref
+
+    case = load(f"lobovsky_{dimensions}d")
+    case["resolution"]["spacing"] = spacing
+    sim = _simulation(case, f"lobovsky_{dimensions}d")
+    t0 = time.perf_counter()
+    sim.run(until=until, output=out / f"lobovsky_{dimensions}d", progress=False)
+    wall = time.perf_counter() - t0
+    p = sim.probes
+    t = p["time"]
+    rec = {}
+    window = (0.35, min(until, 0.6))
+    for k, sensor in enumerate((1, 2)):
+        te, pe = ref.lobovsky_pressure(sensor)
+        sim_stats = compare.pressure_peak_and_impulse(t, p[f"p{k}"], window)
+        exp_stats = compare.pressure_peak_and_impulse(te, pe, window)
+        rec[f"sensor{sensor}_peak_Pa"] = sim_stats["peak"]
+        rec[f"sensor{sensor}_peak_experiment_Pa"] = exp_stats["peak"]
+        rec[f"sensor{sensor}_t_peak_s"] = sim_stats["t_peak"]
+        rec[f"sensor{sensor}_t_peak_experiment_s"] = exp_stats["t_peak"]
+        rec[f"sensor{sensor}_impulse_Pa_s"] = sim_stats["impulse"]
+        rec[f"sensor{sensor}_impulse_experiment_Pa_s"] = exp_stats["impulse"]
+        rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
+        compare.plot_lobovsky_pressure([(f"greenwater {dimensions}D Δ = {1000 * spacing:g} mm", t, p[f"p{k}"])], sensor,
+                                       out / f"lobovsky_{dimensions}d_sensor{sensor}.png")
+    return _figures(f"Lobovsky H=300 {dimensions}D Δ={1000 * spacing:g}mm", sim, wall, **rec)
+
+
+# ---- lid-driven cavity -------------------------------------------------------------------------------------
+def _centreline(sim, axis: int, component: int, n: int = 41):
+    """Velocity on a centreline by Shepard interpolation (3.4) over points within 1.5 Delta."""
+    x, u = sim.positions, sim.velocities
+    c = np.linspace(0.5 / n, 1 - 0.5 / n, n)
+    h = 1.5 * sim.spacing
+    out = []
+    for v in c:
+        q = np.array([0.5, v]) if axis == 0 else np.array([v, 0.5])
+        w = np.maximum(0.0, 1.0 - np.linalg.norm(x - q, axis=1) / h)
+        out.append((w * u[:, component]).sum() / w.sum() if w.sum() > 0 else np.nan)
+    return c, np.asarray(out)
+
+
+def cavity(out: Path, resolutions=(50, 100), until: float = 30.0) -> list:
+    """Re = 400 lid-driven cavity: centreline profiles against Ghia et al. (1982) at n x n points."""
+    from greenwater.validation import compare, reference as ref
+
+    case = load("cavity_re400")
+    gy, gu = ref.ghia_u_vertical(400)
+    gx, gv = ref.ghia_v_horizontal(400)
+    su, sv, records, costs = [], [], [], []
+    for n in resolutions:
+        c = copy.deepcopy(case)
+        c["resolution"]["spacing"] = 1.0 / n
+        sim = _simulation(c, f"cavity_{n}")
+        t0 = time.perf_counter()
+        sim.run(until=until, output=out / f"cavity_{n}", progress=False)
+        wall = time.perf_counter() - t0
+        y, u = _centreline(sim, 0, 0)
+        x, v = _centreline(sim, 1, 1)
+        eu, ev = compare.profile_error(y, u, gy, gu), compare.profile_error(x, v, gx, gv)
+        su.append((f"greenwater {n}²", y, u))
+        sv.append((f"greenwater {n}²", x, v))
+        records.append(_figures(f"cavity Re=400 {n}x{n}", sim, wall, rms_u=eu["rms"], max_u=eu["max_abs"],
+                                rms_v=ev["rms"], max_v=ev["max_abs"]))
+        costs.append(("centreline u rms vs Ghia", wall, eu["rms"]))
+    compare.plot_cavity_profiles(su, sv, out / "cavity_re400_profiles.png")
+    compare.plot_error_vs_cost(costs, out / "cavity_re400_error_vs_cost.png", ylabel="rms error of u on x = 0.5")
+    return records
+
+
+# ---- determinism -------------------------------------------------------------------------------------------
+def determinism(out: Path, until: float = 0.1) -> dict:
+    """The 2D dam break (a/Δ = 20) run twice with 2 threads and once with 1: identical probes and logs."""
+    import greenwater as gw
+
+    case = load("dam_break_2d")
+    case["resolution"]["spacing"] = 0.146 / 20
+    results = []
+    threads0 = gw.num_threads()
+    try:
+        for k, threads in enumerate((2, 2, 1)):
+            gw.set_num_threads(threads)
+            sim = _simulation(case, f"determinism_{k}")
+            sim.run(until=until, output=out / f"determinism_{k}", progress=False)
+            results.append((sim.probes, {k2: np.asarray(v) for k2, v in sim.log.items()}, sim.positions))
+    finally:
+        gw.set_num_threads(threads0)
+    same = all(np.array_equal(results[0][2], r[2]) and all(np.array_equal(results[0][0][k], r[0][k]) for k in r[0])
+               for r in results[1:])
+    rec = {"case": "determinism", "identical": bool(same), "steps": int(len(results[0][0]["time"]) - 1)}
+    print(f"determinism: identical output for 2, 2 and 1 threads: {same}")
+    return rec
+
+
+_CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "determinism": None}
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="greenwater validate", description="Run the flow-solver validation cases.")
+    p.add_argument("case", choices=[*_CASES, "all"])
+    p.add_argument("--quick", action="store_true", help="coarse resolutions (what the default tests run)")
+    p.add_argument("--output", default="results/validation", help="folder for results and charts")
+    a = p.parse_args(argv)
+    out = Path(a.output)
+    out.mkdir(parents=True, exist_ok=True)
+    names = list(_CASES) if a.case == "all" else [a.case]
+    records = []
+    for name in names:
+        if name == "still_water":
+            records.append(still_water(out, 2, spacing=0.05 if a.quick else 0.0125, until=1.0 if a.quick else 2.0))
+            records.append(still_water(out, 3, spacing=0.1 if a.quick else 0.05, until=1.0 if a.quick else 2.0))
+        elif name == "dam_break":
+            records += dam_break(out, ratios=(10, 20) if a.quick else (20, 40, 80))
+        elif name == "lobovsky":
+            records.append(lobovsky(out, 2, spacing=0.02 if a.quick else 0.005, until=0.6))
+            records.append(lobovsky(out, 3, spacing=0.03 if a.quick else 0.0125, until=0.6 if not a.quick else 0.45))
+        elif name == "cavity":
+            records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)
+        elif name == "determinism":
+            records.append(determinism(out))
+    with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:
+        json.dump(records, f, indent=2, default=float)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

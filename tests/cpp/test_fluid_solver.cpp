@@ -1,0 +1,129 @@
+// The flow solver's sub-steps on exact configurations (thesis §3.5, §3.8.3, §4.1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "greenwater/flood_fill.hpp"
+#include "greenwater/solver/fluid_solver.hpp"
+#include "greenwater/solver/position_based_dynamics.hpp"
+
+namespace gw {
+namespace {
+
+using V2 = Vec<2, double>;
+
+/// nx x ny lattice of spacing d, first layer d/2 above y = 0.
+std::vector<V2> lattice(int nx, int ny, double d) {
+  std::vector<V2> x;
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) x.push_back(V2((i + 0.5) * d, (j + 0.5) * d));
+  return x;
+}
+
+TEST(PositionBasedDynamics, LatticeOnAWallIsAtRest) {
+  const double d = 0.1, h = 1.6 * d;
+  const double rest = pbd_rest_density<2, double>(d, h);
+  const double ww = pbd_wall_weight<2, double>(d, h);
+  EXPECT_GT(ww, 0.0);
+  EXPECT_LT(ww, 1.0);  // the wall row sits closer than the missing mirror layer would
+  auto fluid = lattice(20, 8, d);
+  std::vector<V2> wall;
+  for (int i = -3; i < 23; ++i) wall.push_back(V2((i + 0.5) * d, 0.0));
+  PbdSettings<2, double> s;
+  s.radius = h;
+  s.spacing = d;
+  s.rest_density = rest;
+  s.wall_weight = ww;
+  const auto before = fluid;
+  const auto rho = pbd_correct<2, double>(fluid, wall, s);
+  double moved = 0;
+  for (std::size_t k = 0; k < fluid.size(); ++k) moved = std::max(moved, (fluid[k] - before[k]).norm());
+  EXPECT_LT(moved, 1e-9 * d);
+  // interior points of the first layer (away from the ends) are at rest density
+  EXPECT_NEAR(rho[10] / rest, 1.0, 1e-6);
+  EXPECT_NEAR(rho[20 * 4 + 10] / rest, 1.0, 1e-6);
+}
+
+TEST(PositionBasedDynamics, CompressedCloudExpands) {
+  const double d = 0.1, h = 1.6 * d;
+  auto fluid = lattice(12, 12, 0.85 * d);
+  PbdSettings<2, double> s;
+  s.radius = h;
+  s.spacing = d;
+  s.rest_density = pbd_rest_density<2, double>(d, h);
+  s.iterations = 20;
+  const auto before = fluid;
+  const auto rho = pbd_correct<2, double>(fluid, {}, s);
+  // the centre point's density falls towards the rest density, the cloud spreads
+  const double spread_before = (before.back() - before.front()).norm();
+  const double spread_after = (fluid.back() - fluid.front()).norm();
+  EXPECT_GT(spread_after, spread_before * 1.02);
+  EXPECT_LT(rho[6 * 12 + 6] / s.rest_density, 1.25);
+}
+
+struct Tank {
+  std::vector<Patch<2, double>> solids;
+  std::vector<V2> points;
+};
+
+Tank still_tank(double d) {
+  Tank t;
+  t.solids.push_back(make_box<2, double>("tank", PatchType::solid, V2(0, 0), V2(1, 1)));
+  std::vector<Patch<2, double>> all = t.solids;
+  all.push_back(make_polyline<double>("water", PatchType::free_surface, {V2(-0.1, 0.5), V2(1.1, 0.5)}, false));
+  FloodFillSettings<2, double> fs;
+  fs.spacing = d;
+  fs.lo = V2(-2 * d, -2 * d);
+  fs.hi = V2(1 + 2 * d, 1 + 2 * d);
+  fs.flood_points = {V2(0.5, 0.25)};
+  t.points = flood_fill<2, double>(Span<const Patch<2, double>>{all.data(), 2}, fs).points;
+  return t;
+}
+
+TEST(FluidSolver, FreeSurfaceIsTheTopLayer) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  ASSERT_EQ(t.points.size(), 200u);
+  SolverSettings s;
+  s.spacing = d;
+  s.initial_time_step = 1e-6;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  const StepReport r = solver.step();
+  EXPECT_EQ(r.free_surface_points, 20);
+  const auto& c = solver.cloud();
+  for (Index i = 0; i < solver.fluid_size(); ++i)
+    EXPECT_EQ(c.kind[i] == PointKind::free_surface, c.position[i].y() > 0.45) << c.position[i].transpose();
+  // 20 bottom + 2 x 10 side projections (a corner point projects onto both walls)
+  EXPECT_EQ(r.boundary_points, 40);
+}
+
+TEST(FluidSolver, StillWaterStaysHydrostatic) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  SolverSettings s;
+  s.spacing = d;
+  s.c_min = 0.3;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  StepReport r;
+  while (solver.time() < 0.5) r = solver.step();
+  const double p = solver.sample_pressure({V2(0.5, 0.1)})[0];
+  EXPECT_NEAR(p / (1000 * 9.81 * 0.4), 1.0, 0.03);
+  EXPECT_LT(r.max_speed, 0.03 * std::sqrt(9.81 * 0.5));
+  EXPECT_EQ(solver.total_removed(), 0);
+  EXPECT_NEAR(solver.fluid_volume() / 0.5, 1.0, 5e-3);
+}
+
+TEST(FluidSolver, BadSettingsNameTheField) {
+  Tank t = still_tank(0.05);
+  SolverSettings s;
+  s.spacing = -1;
+  try {
+    FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("resolution.spacing"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace gw

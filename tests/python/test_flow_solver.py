@@ -1,0 +1,143 @@
+"""The flow solver end to end (issue 4), at coarse resolutions: still water, dam break, cavity,
+Lobovsky, determinism, the CLI and the Python API. Full resolutions: ``greenwater validate all``
+(or ``pytest -m validation``)."""
+
+import json
+import math
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import greenwater as gw
+from greenwater.output import read_log, read_probes
+from greenwater.validation import cases
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def still_case(spacing=0.05):
+    c = cases.load("still_water_2d")
+    c["resolution"]["spacing"] = spacing
+    return c
+
+
+def test_still_water_2d_hydrostatic(tmp_path):
+    rec = cases.still_water(tmp_path, 2, spacing=0.05, until=1.0)
+    # Delta = H/10: pressure within 2 % of rho g h, spurious speed below 3 % of sqrt(g H) (the full run,
+    # Delta = H/40, is the 1 % check of `greenwater validate still_water`)
+    assert rec["pressure_error_max"] < 0.02
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.03
+    assert rec["volume_drift_max"] < 0.005
+    assert rec["points_removed"] == 0
+    assert (tmp_path / "still_water_2d.png").stat().st_size > 0
+
+
+def test_still_water_3d_hydrostatic(tmp_path):
+    rec = cases.still_water(tmp_path, 3, spacing=0.05, until=0.5)
+    assert rec["pressure_error_max"] < 0.05
+    assert rec["volume_drift_max"] < 0.005
+    assert rec["points_removed"] == 0
+
+
+def test_dam_break_surge_front(tmp_path):
+    recs = cases.dam_break(tmp_path, ratios=(10, 20))
+    # the front within 0.35 a (rms) of Martin & Moyce up to T = 3, and no worse at the finer level
+    assert all(r["rms_Z_martin_moyce"] < 0.35 for r in recs)
+    assert recs[1]["rms_Z_martin_moyce"] < recs[0]["rms_Z_martin_moyce"] + 0.05
+    assert (tmp_path / "dam_break_2d_surge_front.png").exists()
+
+
+def test_lobovsky_2d_coarse_impact(tmp_path):
+    rec = cases.lobovsky(tmp_path, 2, spacing=0.02, until=0.6)
+    assert math.isfinite(rec["sensor1_peak_Pa"]) and rec["sensor1_peak_Pa"] > 1000
+    assert rec["sensor1_impulse_Pa_s"] > 0
+    assert (tmp_path / "lobovsky_2d_sensor1.png").exists()
+
+
+def test_cavity_coarse(tmp_path):
+    (rec,) = cases.cavity(tmp_path, resolutions=(20,), until=3.0)
+    assert math.isfinite(rec["rms_u"]) and rec["rms_u"] < 0.3
+    assert (tmp_path / "cavity_re400_profiles.png").exists()
+
+
+def test_determinism(tmp_path):
+    rec = cases.determinism(tmp_path, until=0.05)
+    assert rec["identical"]
+
+
+def test_cli_run_writes_results(tmp_path):
+    case = still_case(0.05)
+    case["end_time"] = 0.2
+    path = tmp_path / "still.json"
+    path.write_text(json.dumps(case))
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "greenwater.cli", "run", str(path), "--output", str(out), "--no-progress"],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    probes = read_probes(out / "probes.csv")
+    assert list(probes) == ["time", "p0", "p1", "w0"]
+    assert probes["time"][-1] == pytest.approx(0.2)
+    log = read_log(out / "log.csv")
+    for k in ("time", "dt", "fluid_points", "iterations", "residual", "volume", "kinetic_energy"):
+        assert k in log
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["finished"] and summary["steps"] == len(log["time"])
+    for k in ("wall_time", "points", "point_steps_per_second", "phase_times", "volume_drift", "points_removed"):
+        assert k in summary
+    files = [d.get("file") for d in ET.parse(out / "still.pvd").getroot().iter("DataSet")]
+    assert len(files) >= 2 and all((out / f).exists() for f in files)
+    import meshio
+
+    m = meshio.read(out / files[-1])
+    assert {"velocity", "pressure", "kind"} <= set(m.point_data)
+
+
+def test_cli_reports_bad_case(tmp_path):
+    case = still_case()
+    case["fluid"]["density"] = -1
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(case))
+    r = subprocess.run([sys.executable, "-m", "greenwater.cli", "run", str(path)], capture_output=True, text=True)
+    assert r.returncode == 2 and "fluid.density" in r.stderr
+
+
+def test_flood_point_outside_is_an_error():
+    case = still_case()
+    case["patches"]["tank"] = {"type": "solid", "geometry": "polyline", "points": [[0, 0], [1, 0]]}
+    with pytest.raises(gw.CaseError, match="flood_points"):
+        gw.Simulation(case, name="open")
+
+
+def test_python_api_probes_during_run():
+    sim = gw.Simulation(still_case(), name="api")
+    seen = []
+    sim.run(until=0.1, callback=lambda s, row: seen.append(len(s.probes["p0"])))
+    assert seen == list(range(2, len(seen) + 2))  # the series grows by one sample per step
+    assert sim.positions.shape == (sim.initial_points, 2) and sim.pressures.shape == (sim.initial_points,)
+    assert sim.time == pytest.approx(0.1)
+    assert set(sim.phase_times()) >= {"neighbours", "krylov", "pbd", "output"}
+
+
+def test_interrupted_run_keeps_output(tmp_path):
+    sim = gw.Simulation(still_case(), name="stop")
+
+    def stop(s, row):
+        if s.steps == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        sim.run(until=1.0, output=tmp_path, callback=stop)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["finished"] is False and summary["steps"] == 3
+    assert len(read_log(tmp_path / "log.csv")["time"]) == 3
+
+
+@pytest.mark.validation
+def test_validation_full_cases(tmp_path):
+    from greenwater.validation.cases import main
+
+    assert main(["all", "--output", str(tmp_path)]) == 0
