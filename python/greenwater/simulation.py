@@ -46,7 +46,7 @@ def solver_settings(case: dict) -> dict:
         lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
         lambda_b=case["divergence_damping"]["lambda_b"],
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
-        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"],
+        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_take_back=pbd["take_back"],
     )
     if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
         s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])

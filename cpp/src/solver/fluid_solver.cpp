@@ -209,7 +209,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   // |lap u| is capped at 4 d c_max / Delta^2 (c_max the largest relative speed to a neighbour),
   // above anything a resolved velocity field has (a regular lattice gives at most 2 d c_max / Delta^2).
   for (Index i = 0; i < nf; ++i) {
-    if (lq[i] & (stencil_isolated | stencil_degenerate | stencil_ill_conditioned)) {
+    if (lq[i] & (stencil_isolated | stencil_degenerate)) {
       lap_u[i] = VecT::Zero();
       continue;
     }
@@ -409,13 +409,16 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
       cloud_.position[i] = fluid[i];
       const VecT shift = fluid[i] - advected[i];
       if (st.pbd_velocity_update && !free_surface_[i]) cloud_.velocity[i] += jac[i] * shift;
-      // A correction against the point's motion also takes back the velocity that motion needed
-      // (as position-based fluids set v = dx/dt), at most down to rest: a point held in place by
-      // its neighbours (next to a corner) does not keep a velocity it never realises. Corrections
-      // along or across the motion leave the velocity alone (no energy is added).
+      // pbd_take_back: a correction against the point's motion also takes back the velocity that
+      // motion needed (as position-based fluids set v = dx/dt), at most down to rest, so a point
+      // held in place against a corner does not keep a velocity it never realises; corrections
+      // along or across the motion leave the velocity alone (no energy is added). Measured: without
+      // it the still-water tank's corner points gain speed without bound; with it a confined flow
+      // (the lid-driven cavity), where the PBD pushes against the motion throughout, cannot spin
+      // up, so confined cases switch it off (reordering.take_back = false).
       VecT& u = cloud_.velocity[i];
       const Real speed = u.norm();
-      if (speed > Real(0)) {
+      if (st.pbd_take_back && speed > Real(0)) {
         const VecT e = u / speed;
         const Real back = shift.dot(e) / dt;
         if (back < Real(0)) u += std::max(back, -speed) * e;

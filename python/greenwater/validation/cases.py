@@ -224,7 +224,9 @@ def determinism(out: Path, until: float = 0.1) -> dict:
             results.append((sim.probes, {k2: np.asarray(v) for k2, v in sim.log.items()}, sim.positions))
     finally:
         gw.set_num_threads(threads0)
-    same = all(np.array_equal(results[0][2], r[2]) and all(np.array_equal(results[0][0][k], r[0][k]) for k in r[0])
+    same = all(np.array_equal(results[0][2], r[2]) and
+               all(np.array_equal(results[0][0][k], r[0][k], equal_nan=True) for k in r[0]) and
+               all(np.array_equal(results[0][1][k], r[1][k]) for k in r[1])
                for r in results[1:])
     rec = {"case": "determinism", "identical": bool(same), "steps": int(len(results[0][0]["time"]) - 1)}
     print(f"determinism: identical output for 2, 2 and 1 threads: {same}")
