@@ -4,6 +4,7 @@
     greenwater study bvp [--output DIR] [--quick]          thesis §5.1.2 boundary value problems and charts
     greenwater bench operators [--sizes ...]               neighbour search and operator throughput
     greenwater bench poisson [--sizes ...]                 BVP operator products and Krylov time-to-solution
+    greenwater bench solver [--sizes ...]                  flow-solver point-steps/s and phase breakdown
     greenwater run CASE.json [--output DIR] [--until T]    run a case file (progress bar, results folder)
     greenwater validate CASE|all [--quick] [--output DIR]  flow-solver validation cases and their charts
     greenwater info                                        version, backends, threads
@@ -25,6 +26,7 @@ _COMMANDS = {
     "bench": ("Run a benchmark.", {
         "operators": "greenwater.benchmarks.operators",
         "poisson": "greenwater.benchmarks.poisson",
+        "solver": "greenwater.benchmarks.solver",
     }),
 }
 

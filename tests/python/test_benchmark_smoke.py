@@ -82,3 +82,13 @@ def test_benchmark_writes_every_figure(tmp_path, capsys):
                 assert not non_positive_numbers(fig)
     printed = capsys.readouterr().out
     assert "STREAM triad" in printed and "greenwater speed-up vs scipy" in printed
+
+
+def test_solver_benchmark_report(tmp_path):
+    from greenwater.benchmarks import solver
+
+    out = tmp_path / "bench.json"
+    assert solver.main(["--sizes", "800", "--steps", "3", "--repeats", "1", "--no-3d", "--output", str(out)]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert len(rows) == 1 and rows[0]["points"] > 0 and rows[0]["point_steps_per_second"] > 0
+    assert abs(sum(rows[0]["phase_share"].values()) - 1) < 1e-9

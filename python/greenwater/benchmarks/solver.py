@@ -1,0 +1,83 @@
+"""Flow-solver speed: point-steps per second and wall seconds per simulated second, with the phase
+breakdown of the step (thesis §4.1), for the 2D dam break at about 5k, 20k and 80k points and the 3D
+Lobovsky case.
+
+    greenwater bench solver [--sizes 5000 20000 80000] [--steps 30] [--repeats 3] [--no-3d]
+
+Each configuration is run from its initial fill for `--steps` steps after 5 warm-up steps (the first
+steps of a dam break, the flow already moving), `--repeats` times from scratch; the figures are
+medians. Fixed inputs (no randomness), so runs are reproducible; thread count as set (OMP_NUM_THREADS).
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import json
+import math
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def _measure(case: dict, steps: int, warmup: int = 5) -> dict:
+    import greenwater as gw
+
+    sim = gw.Simulation(copy.deepcopy(case), name="bench")
+    for _ in range(warmup):
+        sim.step()
+    t_sim0, phases0 = sim.time, sim.phase_times()
+    n = []
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        n.append(sim.step()["fluid_points"])
+    wall = time.perf_counter() - t0
+    phases = {k: v - phases0.get(k, 0.0) for k, v in sim.phase_times().items()}
+    return {"points": int(np.mean(n)), "wall": wall, "point_steps_per_second": float(np.sum(n) / wall),
+            "wall_s_per_simulated_s": wall / (sim.time - t_sim0), "phases": phases}
+
+
+def main(argv=None) -> int:
+    from greenwater.validation.cases import load
+    import greenwater as gw
+
+    p = argparse.ArgumentParser(prog="greenwater bench solver", description=__doc__.split("\n")[0])
+    p.add_argument("--sizes", type=float, nargs="+", default=[5000, 20000, 80000], help="2D dam-break point counts")
+    p.add_argument("--steps", type=int, default=30)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--no-3d", action="store_true", help="skip the 3D Lobovsky case")
+    p.add_argument("--output", default="results/bench_solver.json")
+    a = p.parse_args(argv)
+    rows = []
+    configs = []
+    base = load("dam_break_2d")
+    for n in a.sizes:
+        c = copy.deepcopy(base)
+        c["resolution"]["spacing"] = 0.146 / round(math.sqrt(n / 2))  # a column of a x 2a holds 2 (a/Delta)^2 points
+        configs.append((f"dam break 2D", c))
+    if not a.no_3d:
+        c = load("lobovsky_3d")
+        configs.append(("Lobovsky 3D", c))
+    print(f"threads: {gw.num_threads()}; {a.steps} steps after 5 warm-up, median of {a.repeats}")
+    print(f"{'case':16s} {'points':>8s} {'Mpt-steps/s':>12s} {'wall s/sim s':>13s}  phases (share of the step)")
+    for label, c in configs:
+        runs = [_measure(c, a.steps) for _ in range(a.repeats)]
+        med = lambda k: statistics.median(r[k] for r in runs)  # noqa: E731
+        phases = {k: statistics.median(r["phases"][k] for r in runs) for k in runs[0]["phases"]}
+        total = sum(phases.values()) or 1.0
+        row = {"case": label, "spacing": c["resolution"]["spacing"], "points": runs[0]["points"],
+               "point_steps_per_second": med("point_steps_per_second"),
+               "wall_s_per_simulated_s": med("wall_s_per_simulated_s"),
+               "phase_share": {k: v / total for k, v in phases.items()}}
+        rows.append(row)
+        share = ", ".join(f"{k} {100 * v:.0f}%" for k, v in sorted(row["phase_share"].items(), key=lambda kv: -kv[1])
+                          if v >= 0.01)
+        print(f"{label:16s} {row['points']:8d} {row['point_steps_per_second'] / 1e6:12.3f} "
+              f"{row['wall_s_per_simulated_s']:13.1f}  {share}", flush=True)
+    out = Path(a.output)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps({"threads": gw.num_threads(), "steps": a.steps, "repeats": a.repeats, "rows": rows},
+                              indent=2))
+    return 0
