@@ -144,3 +144,35 @@ def test_validation_full_cases(tmp_path):
     from greenwater.validation.cases import main
 
     assert main(["all", "--output", str(tmp_path)]) == 0
+
+
+def test_stl_tank_gives_the_box_tank(tmp_path):
+    """A tank read from an STL file (trimesh) fills and runs exactly like the same box primitive."""
+    import trimesh
+
+    mesh = trimesh.creation.box(extents=[0.4, 0.4, 0.6])
+    mesh.apply_translation([0.2, 0.2, 0.3])
+    mesh.export(tmp_path / "tank.stl")
+    box = cases.load("still_water_3d")
+    box["resolution"]["spacing"] = 0.1
+    stl = json.loads(json.dumps(box))
+    stl["patches"]["tank"] = {"type": "solid", "geometry": "mesh", "file": "tank.stl"}
+    a = gw.Simulation(box, name="box", base_dir=str(tmp_path))
+    b = gw.Simulation(stl, name="stl", base_dir=str(tmp_path))
+    assert a.initial_points == b.initial_points == 4 * 4 * 3
+    for _ in range(3):
+        ra, rb = a.step(), b.step()
+    assert ra["boundary_points"] == rb["boundary_points"]
+    assert np.allclose(a.positions, b.positions, atol=1e-9)
+
+
+def test_readme_python_example(tmp_path):
+    sim = gw.Simulation(dimensions=2, end_time=0.05,
+                        fluid={"density": 1000, "viscosity": 1e-6, "flood_points": [[0.5, 0.25]]},
+                        resolution={"spacing": 0.05},
+                        patches={"tank": {"type": "solid", "geometry": "box", "min": [0, 0], "max": [1, 1]},
+                                 "water": {"type": "free_surface", "geometry": "polyline",
+                                           "points": [[-0.1, 0.5], [1.1, 0.5]]}},
+                        probes=[[0.5, 0.1]])
+    summary = sim.run(output=tmp_path / "tank")
+    assert summary["finished"] and len(sim.probes["p0"]) == sim.steps + 1
