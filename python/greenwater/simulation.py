@@ -216,9 +216,18 @@ class Simulation:
         next_output = self.time + interval if interval else math.inf
         start_wall, start_steps, error = _time.perf_counter(), self.steps, None
         self.finished = False
+        # a run whose adaptive step collapses (points about to collide after a blow-up) stops with an
+        # error instead of crawling: 20 steps in a row below 1e-5 of the gravity-wave time of a cell
+        g = max(float(np.linalg.norm(self.case["gravity"])), 1e-12)
+        tiny = 1e-5 * math.sqrt(self.spacing / g) if g > 1e-9 else 1e-5 * self.spacing
+        collapsed = 0
         try:
             while self.time < end - 1e-12 and (max_steps is None or self.steps - start_steps < max_steps):
                 row = self.step(max(end - self.time, 1e-9))
+                collapsed = collapsed + 1 if row["dt"] < tiny and end - self.time > tiny else 0
+                if collapsed >= 20:
+                    raise RuntimeError(f"the time step collapsed to {row['dt']:.3g} s at t = {self.time:.4f} s "
+                                       "(points about to collide: the flow has become unstable)")
                 t0 = _time.perf_counter()
                 if writer is not None:
                     writer.probes(self.time, [self._series[n][-1] for n in self.probe_names],

@@ -143,7 +143,12 @@ def lobovsky(out: Path, dimensions: int = 2, spacing: float = 0.01, until: float
     case["resolution"]["spacing"] = spacing
     sim = _simulation(case, f"lobovsky_{dimensions}d")
     t0 = time.perf_counter()
-    sim.run(until=until, output=out / f"lobovsky_{dimensions}d", progress=False)
+    stopped = None
+    try:
+        sim.run(until=until, output=out / f"lobovsky_{dimensions}d", progress=False)
+    except RuntimeError as e:  # report what was reached
+        stopped = str(e)
+        print(f"Lobovsky {dimensions}D: {e}", flush=True)
     wall = time.perf_counter() - t0
     p = sim.probes
     t = p["time"]
@@ -162,6 +167,8 @@ def lobovsky(out: Path, dimensions: int = 2, spacing: float = 0.01, until: float
         rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
         compare.plot_lobovsky_pressure([(f"greenwater {dimensions}D Δ = {1000 * spacing:g} mm", t, p[f"p{k}"])], sensor,
                                        out / f"lobovsky_{dimensions}d_sensor{sensor}.png")
+    rec["stopped"] = stopped
+    rec["time_reached_s"] = sim.time
     return _figures(f"Lobovsky H=300 {dimensions}D Δ={1000 * spacing:g}mm", sim, wall, **rec)
 
 
@@ -249,12 +256,12 @@ def main(argv=None) -> int:
     for name in names:
         if name == "still_water":
             records.append(still_water(out, 2, spacing=0.05 if a.quick else 0.0125, until=1.0 if a.quick else 2.0))
-            records.append(still_water(out, 3, spacing=0.1 if a.quick else 0.05, until=1.0 if a.quick else 2.0))
+            records.append(still_water(out, 3, spacing=0.05 if a.quick else 0.025, until=1.0 if a.quick else 2.0))
         elif name == "dam_break":
             records += dam_break(out, ratios=(10, 20) if a.quick else (20, 40, 80))
         elif name == "lobovsky":
-            records.append(lobovsky(out, 2, spacing=0.02 if a.quick else 0.005, until=0.6))
-            records.append(lobovsky(out, 3, spacing=0.03 if a.quick else 0.0125, until=0.6 if not a.quick else 0.45))
+            records.append(lobovsky(out, 2, spacing=0.02 if a.quick else 0.01, until=0.6))
+            records.append(lobovsky(out, 3, spacing=0.03 if a.quick else 0.02, until=0.6 if not a.quick else 0.45))
         elif name == "cavity":
             records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)
         elif name == "determinism":
