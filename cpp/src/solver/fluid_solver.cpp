@@ -110,7 +110,8 @@ template <int Dim, class Real>
 FluidSolver<Dim, Real>::~FluidSolver() = default;
 
 /// Adaptive step (§3.8.4): the smallest time in which two neighbours, moving with their current
-/// velocities, come closer than Delta_min (3.99)-(3.100), limited by the CFL bound
+/// velocities, come closer than Delta_min (3.99)-(3.100) (but not below 1/20 of the CFL step),
+/// limited by the CFL bound
 /// eps_c Delta / |u_i| (3.86), the explicit-viscosity bound eps_nu (1/2)^d Delta^2 / nu ((3.84), with
 /// Delta^2: the bound must have units of time), an acceleration bound sqrt(0.1 Delta / |a|max) (a
 /// point starting from rest moves at most Delta/20 in its first step), growth by at most
@@ -147,6 +148,12 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
   });
   double dt = std::numeric_limits<double>::infinity();
   for (double v : limit) dt = std::min(dt, v);
+  // The pairwise limit may cut the step to at most 1/20 of the global CFL step: at an impact two
+  // points pressed to just above Delta_min would otherwise drive dt to zero (measured: the
+  // Lobovsky runs stalled at dt ~ 1e-18 s); the PBD keeps such pairs apart.
+  double umax = 0;
+  for (Index i = 0; i < n; ++i) umax = std::max(umax, double(u[i].norm()));
+  if (umax > 0) dt = std::max(dt, 0.05 * st.cfl * d / umax);
   if (st.viscosity > 0) dt = std::min(dt, 0.5 * std::pow(0.5, Dim) * d * d / st.viscosity);
   double amax = double(gravity_.norm());
   for (Index i = 0; i < n; ++i) amax = std::max(amax, double(cloud_.acceleration[i].norm()));
