@@ -46,7 +46,7 @@ reordering.iterations              PBD iterations, integer >= 0 [7]
 reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
 reordering.compression             allowed compression factor, > 0 [1.0]
 reordering.take_back               a PBD correction against a point's motion also removes that
-                                   velocity (damps jostling, but drags a dam-break front) [false]
+                                   velocity: damps jostling, drags fast thin fronts a little [true]
 free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
@@ -109,7 +109,7 @@ CASE_DEFAULTS = {
                               "max": None, "initial": None},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
-    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": False},
+    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
     "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},

@@ -27,10 +27,10 @@ def still_case(spacing=0.05):
 
 def test_still_water_2d_hydrostatic(tmp_path):
     rec = cases.still_water(tmp_path, 2, spacing=0.05, until=1.0)
-    # Delta = H/10: pressure within 3 % of rho g h, spurious speed below 6 % of sqrt(g H) (measured 2.3 %
-    # and 4 %; the finer runs are `greenwater validate still_water`)
+    # Delta = H/10: pressure within 3 % of rho g h, spurious speed below 4 % of sqrt(g H) (measured 2.3 %
+    # and 2.9 %; the finer runs are `greenwater validate still_water`)
     assert rec["pressure_error_max"] < 0.03
-    assert rec["spurious_speed_over_sqrt_gH"] < 0.06
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.04
     assert rec["volume_drift_max"] < 0.005
     assert rec["points_removed"] == 0
     assert (tmp_path / "still_water_2d.png").stat().st_size > 0
@@ -46,10 +46,9 @@ def test_still_water_3d_hydrostatic(tmp_path):
 
 def test_dam_break_surge_front(tmp_path):
     recs = cases.dam_break(tmp_path, ratios=(10, 20))
-    # the front within 0.5 a (rms) of both experiments up to T = 3 at these coarse levels (measured 0.34
-    # and 0.42 against Martin & Moyce: the simulated front runs ahead of both experiments, whose gates
-    # delay the release; the experiments differ from each other by 0.1-0.2 a)
-    assert all(r["rms_Z_martin_moyce"] < 0.5 and r["rms_Z_koshizuka_oka"] < 0.55 for r in recs)
+    # the front within 0.3 a (rms) of both experiments up to T = 3 at these coarse levels (measured
+    # 0.09-0.23; the experiments differ from each other by 0.1-0.2 a)
+    assert all(r["rms_Z_martin_moyce"] < 0.3 and r["rms_Z_koshizuka_oka"] < 0.3 for r in recs)
     assert (tmp_path / "dam_break_2d_surge_front.png").exists()
 
 

@@ -419,10 +419,11 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
       // pbd_take_back: a correction against the point's motion also takes back the velocity that
       // motion needed (as position-based fluids set v = dx/dt), at most down to rest, so a point
       // held in place against a corner does not keep a velocity it never realises; corrections
-      // along or across the motion leave the velocity alone (no energy is added). Off by default:
+      // along or across the motion leave the velocity alone (no energy is added). On by default:
       // measured, it damps the still-water tank's jostling (largest speed 1.7 % of sqrt(g H)
-      // instead of 4 %) but drags a dam-break front along the floor (Lobovsky 2D, Delta = 10 mm:
-      // the front at t = 0.3 s at x = 1.14 m instead of 1.48 m) and stops a lid-driven cavity.
+      // instead of 4-16 %) and keeps the 2D dam-break front within 0.15 a of the experiments
+      // (0.35-0.54 a without), but it drags a thin front (Lobovsky 2D, Delta = 10 mm: the front at
+      // t = 0.3 s at x = 1.14 m instead of 1.48 m) and stops a lid-driven cavity (off there).
       VecT& u = cloud_.velocity[i];
       const Real speed = u.norm();
       if (st.pbd_take_back && speed > Real(0)) {

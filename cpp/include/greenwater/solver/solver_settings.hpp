@@ -64,7 +64,7 @@ struct SolverSettings {
   double pbd_radius = 1.6;          // h_P / Delta
   double compression = 1.0;
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
-  bool pbd_take_back = false;       // a correction against the motion takes back velocity (fluid_solver.cpp)
+  bool pbd_take_back = true;        // a correction against the motion takes back velocity (fluid_solver.cpp)
   bool pbd_velocity_update = false;  // carry velocities to the corrected positions (Taylor (3.5)); off: see fluid_solver.cpp
 
   // ---- domain: points outside [lo, hi] are removed (step 15 of §4.1) ----
