@@ -47,6 +47,9 @@ reordering.radius                  PBD neighbour radius, units of spacing, > 1 [
 reordering.compression             allowed compression factor, > 0 [1.0]
 reordering.take_back               a PBD correction against a point's motion also removes that
                                    velocity: damps jostling, drags fast thin fronts a little [true]
+reordering.two_sided               the density constraint also corrects expansion (points pulled
+                                   together) where no free surface is within h: quiets a still
+                                   tank, slows a dam-break front (measured) [false]
 free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
@@ -109,7 +112,7 @@ CASE_DEFAULTS = {
                               "max": None, "initial": None},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
-    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True},
+    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
     "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
@@ -372,6 +375,7 @@ class _Validator:
             "radius": lambda p, x: self.number(p, x, gt=1, unit="units of spacing"),
             "compression": lambda p, x: self.number(p, x, gt=0),
             "take_back": lambda p, x: self.boolean(p, x),
+            "two_sided": lambda p, x: self.boolean(p, x),
         })
         case["free_surface"], _ = self.section("free_surface", raw.get("free_surface", {}), {
             "detect": lambda p, x: self.boolean(p, x),

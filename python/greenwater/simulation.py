@@ -47,6 +47,7 @@ def solver_settings(case: dict) -> dict:
         lambda_b=case["divergence_damping"]["lambda_b"],
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
         pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_take_back=pbd["take_back"],
+        pbd_two_sided=pbd["two_sided"],
     )
     if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
         s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
@@ -146,6 +147,15 @@ class Simulation:
     def velocities(self) -> np.ndarray:
         s = self._solver.state()
         return s["velocity"][: s["fluid_size"]]
+
+    def set_velocities(self, u) -> None:
+        """Imposes the fluid points' velocities (shape (fluid points, d), in the order of ``positions``):
+        an initial field, or one a coupling imposes. The BDF2 history restarts from it."""
+        u = np.ascontiguousarray(u, self.dtype)
+        if u.shape != self.positions.shape:
+            raise ValueError(f"set_velocities: expected an array of shape {self.positions.shape} "
+                             f"(one velocity per fluid point), got {u.shape}")
+        self._solver.set_fluid_velocity(u)
 
     @property
     def pressures(self) -> np.ndarray:

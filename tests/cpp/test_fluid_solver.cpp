@@ -61,6 +61,32 @@ TEST(PositionBasedDynamics, CompressedCloudExpands) {
   EXPECT_LT(rho[6 * 12 + 6] / s.rest_density, 1.25);
 }
 
+TEST(PositionBasedDynamics, TwoSidedConstraintContractsAnExpandedBulk) {
+  // A lattice expanded to 1.1 Delta: the clamped constraint leaves it alone, the two-sided one
+  // (flagged away from the edges, as the solver flags points with no free surface near) pulls
+  // the bulk together.
+  const double d = 0.1, h = 1.6 * d;
+  const int m = 14;
+  auto fluid = lattice(m, m, 1.1 * d);
+  PbdSettings<2, double> s;
+  s.radius = h;
+  s.spacing = d;
+  s.rest_density = pbd_rest_density<2, double>(d, h);
+  s.iterations = 10;
+  const int a = 5 * m + 5, b = 8 * m + 8;  // two bulk points, 3 rows and 3 columns apart
+  auto clamped = fluid;
+  pbd_correct<2, double>(clamped, {}, s);
+  EXPECT_NEAR((clamped[b] - clamped[a]).norm(), (fluid[b] - fluid[a]).norm(), 1e-12);
+  std::vector<std::uint8_t> bulk(fluid.size(), 0);
+  for (int j = 2; j < m - 2; ++j)
+    for (int i = 2; i < m - 2; ++i) bulk[j * m + i] = 1;
+  s.two_sided = bulk.data();
+  auto two_sided = fluid;
+  const auto rho = pbd_correct<2, double>(two_sided, {}, s);
+  EXPECT_LT((two_sided[b] - two_sided[a]).norm(), 0.99 * (fluid[b] - fluid[a]).norm());  // measured 0.983
+  EXPECT_GT(rho[a] / s.rest_density, 0.8);
+}
+
 struct Tank {
   std::vector<Patch<2, double>> solids;
   std::vector<V2> points;

@@ -26,11 +26,11 @@ def still_case(spacing=0.05):
 
 
 def test_still_water_2d_hydrostatic(tmp_path):
-    rec = cases.still_water(tmp_path, 2, spacing=0.05, until=1.0)
-    # Delta = H/10: pressure within 3 % of rho g h, spurious speed below 4 % of sqrt(g H) (measured 2.3 %
-    # and 2.9 %; the finer runs are `greenwater validate still_water`)
-    assert rec["pressure_error_max"] < 0.03
-    assert rec["spurious_speed_over_sqrt_gH"] < 0.04
+    rec = cases.still_water(tmp_path, 2, spacing=0.025, until=2.0)
+    # Delta = H/20, 2 s: pressure within 2.5 % of rho g h, spurious speed below 2 % of sqrt(g H)
+    # (measured 1.75 % and 1.2 %; at H/40, `greenwater validate still_water`: 0.70 % and 0.34 %)
+    assert rec["pressure_error_max"] < 0.025
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.02
     assert rec["volume_drift_max"] < 0.005
     assert rec["points_removed"] == 0
     assert (tmp_path / "still_water_2d.png").stat().st_size > 0
@@ -176,3 +176,19 @@ def test_readme_python_example(tmp_path):
                         probes=[[0.5, 0.1]])
     summary = sim.run(output=tmp_path / "tank")
     assert summary["finished"] and len(sim.probes["p0"]) == sim.steps + 1
+
+
+def test_set_velocities_imposes_a_field():
+    import greenwater as gw
+
+    case = cases.load("still_water_2d")
+    case["resolution"]["spacing"] = 0.1
+    sim = gw.Simulation(case, name="u0")
+    x = sim.positions
+    u = np.c_[0.01 * np.sin(np.pi * x[:, 0]), np.zeros(len(x))]
+    sim.set_velocities(u)
+    assert np.allclose(sim.velocities, u)
+    with pytest.raises(ValueError, match="one velocity per fluid point"):
+        sim.set_velocities(u[:-1])
+    sim.run(max_steps=2, progress=False)
+    assert np.all(np.isfinite(sim.velocities))

@@ -166,6 +166,15 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
 }
 
 template <int Dim, class Real>
+void FluidSolver<Dim, Real>::set_fluid_velocity(const std::vector<VecT>& u) {
+  if (static_cast<Index>(u.size()) != n_fluid_)
+    throw std::invalid_argument("set_fluid_velocity: expected " + std::to_string(n_fluid_) + " velocities (one per fluid point), got " +
+                                std::to_string(u.size()));
+  for (Index i = 0; i < n_fluid_; ++i) cloud_.velocity[i] = u[i];
+  velocity_previous_.assign(u.begin(), u.end());
+}
+
+template <int Dim, class Real>
 StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   const SolverSettings& st = settings_;
   PhaseTimer timer{phase_times_};
@@ -326,8 +335,18 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   control.max_iterations = st.max_iterations;
   const krylov::Method method = krylov::parse_method(st.solver);
   krylov::Result kr;
-  if (st.jacobi) kr = krylov::solve(method, *poisson, krylov::JacobiPreconditioner<Real>(*poisson), b.data(), p.data(), control);
-  else kr = krylov::solve(method, *poisson, krylov::IdentityPreconditioner<Real>{n}, b.data(), p.data(), control);
+  // A point whose gradient stencil is ill-conditioned (all neighbours nearly on a line or plane:
+  // the tip of a jet, a droplet) gets no pressure force: it flies ballistically. Its ridge-
+  // regularised gradient is bounded but can still be orders of magnitude off.
+  std::vector<std::uint8_t> gq(static_cast<std::size_t>(n));
+  ops->renormalisation(lw.gradient, nullptr, nullptr, nullptr, nullptr, gq.data());
+  std::vector<std::uint8_t> no_force(static_cast<std::size_t>(nf));
+  for (Index i = 0; i < nf; ++i) no_force[i] = (gq[i] & (stencil_isolated | stencil_ill_conditioned)) != 0;
+  if (st.jacobi) {
+    kr = krylov::solve(method, *poisson, krylov::JacobiPreconditioner<Real>(*poisson), b.data(), p.data(), control);
+  } else {
+    kr = krylov::solve(method, *poisson, krylov::IdentityPreconditioner<Real>{n}, b.data(), p.data(), control);
+  }
   bool finite = true;
   for (Real v : p) finite &= std::isfinite(double(v));
   if (!finite) throw std::runtime_error("pressure solve produced non-finite values (" + kr.message + ") at t = " +
@@ -341,13 +360,8 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   // ---- steps 11-12: pressure gradient (3.10) and momentum (3.77), table 3.1 ----
   std::vector<VecT> grad_p(static_cast<std::size_t>(n));
   ops->gradient(lw.gradient, StridedSpan<const Real>{p.data(), n, 1}, grad_p.data());
-  // A point whose gradient stencil is ill-conditioned (all neighbours nearly on a line or plane:
-  // the tip of a jet, a droplet) gets no pressure force: it flies ballistically. Its ridge-
-  // regularised gradient is bounded but can still be orders of magnitude off.
-  std::vector<std::uint8_t> gq(static_cast<std::size_t>(n));
-  ops->renormalisation(lw.gradient, nullptr, nullptr, nullptr, nullptr, gq.data());
   for (Index i = 0; i < nf; ++i)
-    if (gq[i] & (stencil_isolated | stencil_ill_conditioned)) grad_p[i] = VecT::Zero();
+    if (no_force[i]) grad_p[i] = VecT::Zero();
   std::vector<VecT> u_old(cloud_.velocity.begin(), cloud_.velocity.begin() + nf);
   std::vector<VecT> a_old(cloud_.acceleration.begin(), cloud_.acceleration.begin() + nf);
   const bool history = steps_ > 0;
@@ -401,6 +415,18 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   ps.iterations = st.pbd_iterations;
   ps.rest_density = rest_density_;
   ps.wall_weight = wall_weight_;
+  // Two-sided constraint where no free-surface point is within h (> h_P): the bulk of the fluid.
+  std::vector<std::uint8_t> two_sided(static_cast<std::size_t>(nf), 0);
+  if (st.pbd_two_sided)
+    for (Index i = 0; i < nf; ++i) {
+      bool near_surface = free_surface_[i] != 0;
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1] && !near_surface; ++k) {
+        const Index j = nb.indices[k];
+        near_surface = j < nf ? free_surface_[j] != 0 : free_surface_[cloud_.parent[j]] != 0;
+      }
+      two_sided[i] = !near_surface;
+    }
+  ps.two_sided = two_sided.data();
   std::vector<VecT> advected(fluid);
   density_ = pbd_correct<Dim, Real>(fluid, walls, ps);
   // Optionally u(x + dx) ~ u + (grad u) dx, the first-order Taylor series (3.5) of the new

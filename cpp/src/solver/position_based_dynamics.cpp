@@ -94,6 +94,7 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   const Real eps = s.relaxation / (s.spacing * s.spacing);
   const Real max_step = s.max_step > 0 ? s.max_step : Real(0.25) * s.spacing;
   const Real ww = s.wall_weight;
+  const std::uint8_t* two_sided = s.two_sided;
   std::vector<Real> rho(static_cast<std::size_t>(nf)), lambda(static_cast<std::size_t>(n), Real(0));
   std::vector<V> dx(static_cast<std::size_t>(nf));
   V* xp = x.data();
@@ -116,8 +117,8 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
     parallel_for(backend::OpenMP{}, nf, [=](Index i) {
       const Real r = density(i);
       rp[i] = r;
-      const Real c = r / target - Real(1);  // (3.92), clamped: only compression is corrected
-      if (!(c > 0)) {
+      const Real c = r / target - Real(1);  // (3.92), clamped near a free surface
+      if (!(c > 0) && !(two_sided && two_sided[i] && c < 0)) {
         lp[i] = 0;
         return;
       }

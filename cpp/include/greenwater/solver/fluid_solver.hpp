@@ -72,6 +72,9 @@ class FluidSolver {
   /// Fluid and boundary points of the last step.
   const PointCloud<Dim, Real>& cloud() const { return cloud_; }
   Index fluid_size() const { return n_fluid_; }
+  /// Replaces the fluid points' velocities (one per fluid point, in the cloud's current order):
+  /// an initial field, or a coupling that imposes one. The history (BDF2) restarts from it.
+  void set_fluid_velocity(const std::vector<VecT>& u);
   Index total_removed() const { return removed_total_; }
   /// Sum over fluid points of Delta^d rho_rest / rho_i (PBD density), free-surface points counted
   /// as Delta^d: the volume the points represent.

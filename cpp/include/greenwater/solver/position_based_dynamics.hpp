@@ -2,9 +2,11 @@
 //
 // Density rho_i = sum_j W(|x_ij| / h_P) with the Wendland C2 function (self included), rest
 // density rho_rest of a Cartesian lattice of spacing Delta. Constraint (3.92)
-// C_i = rho_i / (compression rho_rest) - 1, clamped at zero: points are only pushed apart, never
-// pulled together, so free-surface points (whose neighbourhood is truncated) are left alone and
-// the constraint has no tensile instability. Jacobi iterations of (3.96)-(3.98); wall points are
+// C_i = rho_i / (compression rho_rest) - 1, clamped at zero near a free surface: there points are
+// only pushed apart, never pulled together, since a truncated neighbourhood reads as a density
+// deficit. Points flagged in `two_sided` (no free surface within reach: confined flow, the bulk)
+// have the full constraint: an expanded neighbourhood is pulled together as a compressed one is
+// pushed apart (measured: it quiets a tank at rest, but slows a dam-break front; off by default). Jacobi iterations of (3.96)-(3.98); wall points are
 // fixed neighbours (lambda_j = 0, they never move) whose weight is scaled by wall_weight so that
 // a lattice whose first layer sits Delta/2 from a flat wall is exactly at rest density (the flood
 // fill places it there, §4.2.1): without it the single row of wall points, closer than the
@@ -12,6 +14,7 @@
 // The neighbour lists are built once per call with a skin of 25 % over h_P.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "greenwater/types.hpp"
@@ -28,6 +31,7 @@ struct PbdSettings {
   Real rest_density = 1;
   Real wall_weight = 1;
   Real max_step = 0;      // largest correction per iteration (0: Delta / 4)
+  const std::uint8_t* two_sided = nullptr;  // per fluid point: correct expansion too (nullptr: none)
 };
 
 /// rho_rest: the lattice sum of W(|x| / h_P) over a Cartesian lattice of spacing Delta, self included.

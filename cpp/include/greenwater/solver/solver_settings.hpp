@@ -65,6 +65,7 @@ struct SolverSettings {
   double compression = 1.0;
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
   bool pbd_take_back = true;        // a correction against the motion takes back velocity (fluid_solver.cpp)
+  bool pbd_two_sided = false;       // points with no free surface within h: expansion corrected too
   bool pbd_velocity_update = false;  // carry velocities to the corrected positions (Taylor (3.5)); off: see fluid_solver.cpp
 
   // ---- domain: points outside [lo, hi] are removed (step 15 of §4.1) ----

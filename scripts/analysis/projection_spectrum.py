@@ -1,0 +1,103 @@
+"""Spectrum of one step of divergence damping in a walled box (thesis §3.6.3).
+
+One step of the pressure equation (3.65) with divergence damping maps the velocity divergence d
+to (I - lambda_F dt K) d, where K = D G L^-1: L the pressure operator with its Neumann wall rows
+(3.55)-(3.59), G the renormalised gradient (3.10) the momentum update applies, D the divergence
+(3.23) that measures the result. Where K has an eigenvalue below zero, damping amplifies that mode
+at a rate proportional to lambda_F. This script builds the three operators on a regular lattice of
+m x m points in the unit box (boundary points projected from the first layer, one per wall in the
+corners, as the solver does), and prints K's extreme eigenvalues and where the lowest mode lives.
+
+    python scripts/analysis/projection_spectrum.py [m] [--free-surface] [--lambda-l X]
+
+Measured 2026-12-13 (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
+(along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but
+that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge.
+"""
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from greenwater import _core
+
+
+def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum"):
+    d = 1.0 / m
+    h = 2.4 * d
+    g = (np.arange(m) + 0.5) * d
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    xf = np.c_[X.ravel(), Y.ravel()]
+    nf = len(xf)
+    walls = [(0, 0.0, (-1.0, 0.0)), (0, 1.0, (1.0, 0.0)), (1, 0.0, (0.0, -1.0))]
+    if not free_surface:
+        walls.append((1, 1.0, (0.0, 1.0)))
+    bp, nrm, par = [], [], []
+    for i, x in enumerate(xf):
+        for ax, c, n in walls:
+            if abs(x[ax] - c) < d:
+                b = x.copy()
+                b[ax] = c
+                bp.append(b), nrm.append(n), par.append(i)
+    xs = np.vstack([xf, bp])
+    n = len(xs)
+    ops = _core.Operators2d(xs, h, "spiked", "openmp")
+    kind = np.zeros(n, np.uint8)
+    kind[nf:] = 2
+    parent = -np.ones(n, np.int32)
+    parent[nf:] = par
+    if free_surface:  # the top layer is the free surface (Dirichlet), and the walls under it
+        kind[:nf][xf[:, 1] > 1 - d] = 1
+        for b in range(nf, n):
+            if kind[parent[b]] == 1:
+                kind[b], parent[b] = 1, -1
+    normal = np.zeros((n, 2))
+    normal[nf:] = nrm
+    eps = 1e-8 if free_surface else 1e-5
+    P = _core.PoissonProblem2d(ops, kind, normal, parent, None, None, None, None, variant, "spiked", "spiked",
+                               True, eps, "taylor", lambda_l, "stored")
+    off, col, val = P.assemble()
+    A = np.zeros((n, n))
+    for i in range(n):
+        A[i, col[off[i]:off[i + 1]]] += val[off[i]:off[i + 1]]
+    eye = np.eye(n)
+    R = np.column_stack([P.right_hand_side(e) for e in eye])
+    G = np.zeros((2 * nf, n))
+    for j in range(n):
+        gj = ops.gradient(eye[j], "spiked")[:nf]
+        G[0::2, j], G[1::2, j] = gj[:, 0], gj[:, 1]
+    D = np.zeros((n, 2 * nf))
+    for j in range(nf):
+        for a in range(2):
+            u = np.zeros((n, 2))
+            u[j, a] = 1
+            D[:, 2 * j + a] = ops.divergence(u, "spiked")
+    interior = np.where(kind[:nf] == 0)[0]
+    E = np.zeros((n, len(interior)))
+    E[interior, np.arange(len(interior))] = 1
+    K = D[interior] @ G @ np.linalg.solve(A, R @ E)
+    return K, xf[interior]
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("m", type=int, nargs="?", default=16)
+    p.add_argument("--free-surface", action="store_true", help="open top (Dirichlet) instead of a lid")
+    p.add_argument("--lambda-l", type=float, default=1.0, help="lambda_L of (3.59)")
+    p.add_argument("--variant", default="sum", help="Laplacian variant (naive, sum, basic_inverse, full_inverse, sph)")
+    a = p.parse_args(argv)
+    K, x = build(a.m, a.free_surface, a.lambda_l, a.variant)
+    w, v = np.linalg.eig(K)
+    k = int(np.argmin(w.real))
+    where = np.argsort(np.abs(v[:, k]))[::-1][:4]
+    print(f"{a.m}x{a.m} points, {'free surface on top' if a.free_surface else 'closed box'}, {a.variant} Laplacian, "
+          f"lambda_L = {a.lambda_l}")
+    print(f"eigenvalues of K = D G L^-1: min {w.real.min():.4f}, max {w.real.max():.4f}, "
+          f"{int(np.sum(w.real < -1e-9))} negative of {len(w)}")
+    print("the lowest mode lives at", np.round(x[where], 3).tolist())
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
