@@ -37,9 +37,11 @@ def test_still_water_2d_hydrostatic(tmp_path):
 
 
 def test_still_water_3d_hydrostatic(tmp_path):
-    # 6 layers of points: 10 % (3 % at 12 layers, `greenwater validate still_water`)
-    rec = cases.still_water(tmp_path, 3, spacing=0.05, until=0.5)
-    assert rec["pressure_error_max"] < 0.12
+    # Delta = H/20, 0.5 s: pressure 2.5 %, largest speed 3.8 % sqrt(g H) (measured; after 2 s,
+    # `greenwater validate still_water`: 5.8 % and 4.4 %, not yet within the 1 % targets)
+    rec = cases.still_water(tmp_path, 3, spacing=0.025, until=0.5)
+    assert rec["pressure_error_max"] < 0.05
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.06
     assert rec["volume_drift_max"] < 0.01
     assert rec["points_removed"] == 0
 

@@ -255,8 +255,19 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     const std::uint8_t* fs = free_surface_.data();
     const Real lc = Real(st.lambda_c), cmin = Real(st.c_min), d = delta_;
     const Real cap = Real(1) / dt;
+    // No damping source within wall_damping_layers Delta of a wall: there the step's map of the
+    // divergence, I - lambda_F dt D G L^-1, has negative eigenvalues (-0.19 in corners, 76 of 256
+    // on a 16^2 box, scripts/analysis/projection_spectrum.py), so damping amplifies those modes.
+    // Without the source in the first two layers the lowest eigenvalue is -0.005 (jittered
+    // lattice; 0 on a regular one): the wall layers' divergence is left to the PBD.
+    const Real wall_band2 = Real(st.wall_damping_layers * st.wall_damping_layers) * d * d;
+    const VecT* xp = cloud_.position.data();
+    const Index nfl = nf;
     parallel_for(backend::OpenMP{}, nf, [=](Index i) {
       if (fs[i]) return;
+      if (wall_band2 > 0)
+        for (Index k = off[i]; k < off[i + 1]; ++k)
+          if (idx[k] >= nfl && (xp[idx[k]] - xp[i]).squaredNorm() < wall_band2) return;
       Real cmax = 0;  // c_max,i of (3.70): the largest relative speed in the neighbourhood
       for (Index k = off[i]; k < off[i + 1]; ++k) cmax = std::max(cmax, (u[i] - u[idx[k]]).norm());
       // (3.70), capped at 1/dt, the full BDF1 correction (3.68) beyond which the damping overshoots
@@ -441,7 +452,22 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     for (Index i = 0; i < nf; ++i) {
       cloud_.position[i] = fluid[i];
       const VecT shift = fluid[i] - advected[i];
-      if (st.pbd_velocity_update && !free_surface_[i]) cloud_.velocity[i] += jac[i] * shift;
+      if (st.pbd_velocity_update && !free_surface_[i]) {
+        // Limited (Barth-Jespersen): the carried velocity stays within the range of the
+        // neighbourhood's velocities, component by component, so the update makes no new extremum.
+        const VecT du = jac[i] * shift;
+        VecT lo = u_all[i], hi = u_all[i];
+        for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) {
+          lo = lo.cwiseMin(u_all[nb.indices[k]]);
+          hi = hi.cwiseMax(u_all[nb.indices[k]]);
+        }
+        Real phi = 1;
+        for (int a = 0; a < Dim; ++a) {
+          if (du[a] > Real(0)) phi = std::min(phi, (hi[a] - u_all[i][a]) / du[a]);
+          else if (du[a] < Real(0)) phi = std::min(phi, (lo[a] - u_all[i][a]) / du[a]);
+        }
+        cloud_.velocity[i] += std::max(phi, Real(0)) * du;
+      }
       // pbd_take_back: a correction against the point's motion also takes back the velocity that
       // motion needed (as position-based fluids set v = dx/dt), at most down to rest, so a point
       // held in place against a corner does not keep a velocity it never realises; corrections
