@@ -12,7 +12,8 @@ corners, as the solver does), and prints K's extreme eigenvalues and where the l
 
 Measured 2026-12-13 (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
 (along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but
-that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge.
+that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge. With no
+source in the first layer (--wall-layers 1) the minimum is -0.005 (-0.011 with --jitter 0.15).
 """
 from __future__ import annotations
 
@@ -23,12 +24,13 @@ import numpy as np
 from greenwater import _core
 
 
-def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum"):
+def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jitter: float = 0.0):
     d = 1.0 / m
     h = 2.4 * d
     g = (np.arange(m) + 0.5) * d
     X, Y = np.meshgrid(g, g, indexing="ij")
     xf = np.c_[X.ravel(), Y.ravel()]
+    xf = xf + jitter * d * np.random.default_rng(0).uniform(-1, 1, xf.shape)
     nf = len(xf)
     walls = [(0, 0.0, (-1.0, 0.0)), (0, 1.0, (1.0, 0.0)), (1, 0.0, (0.0, -1.0))]
     if not free_surface:
@@ -86,13 +88,19 @@ def main(argv=None) -> int:
     p.add_argument("--free-surface", action="store_true", help="open top (Dirichlet) instead of a lid")
     p.add_argument("--lambda-l", type=float, default=1.0, help="lambda_L of (3.59)")
     p.add_argument("--variant", default="sum", help="Laplacian variant (naive, sum, basic_inverse, full_inverse, sph)")
+    p.add_argument("--wall-layers", type=float, default=0.0,
+                   help="no damping source within this many spacings of a wall (the solver's divergence_damping.wall_layers)")
+    p.add_argument("--jitter", type=float, default=0.0, help="random displacement of the lattice, units of spacing")
     a = p.parse_args(argv)
-    K, x = build(a.m, a.free_surface, a.lambda_l, a.variant)
+    K, x = build(a.m, a.free_surface, a.lambda_l, a.variant, a.jitter)
+    if a.wall_layers > 0:  # K acts on the source: columns of masked points vanish
+        dist = np.minimum.reduce([x[:, 0], 1 - x[:, 0], x[:, 1]] + ([] if a.free_surface else [1 - x[:, 1]]))
+        K = K * (dist >= a.wall_layers / a.m)[None, :]
     w, v = np.linalg.eig(K)
     k = int(np.argmin(w.real))
     where = np.argsort(np.abs(v[:, k]))[::-1][:4]
     print(f"{a.m}x{a.m} points, {'free surface on top' if a.free_surface else 'closed box'}, {a.variant} Laplacian, "
-          f"lambda_L = {a.lambda_l}")
+          f"lambda_L = {a.lambda_l}, jitter {a.jitter}, no source within {a.wall_layers} spacings of a wall")
     print(f"eigenvalues of K = D G L^-1: min {w.real.min():.4f}, max {w.real.max():.4f}, "
           f"{int(np.sum(w.real < -1e-9))} negative of {len(w)}")
     print("the lowest mode lives at", np.round(x[where], 3).tolist())

@@ -137,39 +137,49 @@ def dam_break(out: Path, ratios=(20, 40), t_end: float = 0.26) -> list:
 def lobovsky(out: Path, dimensions: int = 2, spacing: float = 0.01, until: float = 0.6) -> dict:
     """Dam break H = 300 mm against the downstream wall: sensors 1 (3 mm) and 2 (15 mm), peak and
     impulse, and the oscillation index of the impact signal."""
+    return lobovsky_resolutions(out, dimensions, (spacing,), until)[0]
+
+
+def lobovsky_resolutions(out: Path, dimensions: int, spacings, until: float = 0.6) -> list:
+    """`lobovsky` at several spacings, all on one chart per sensor."""
     from greenwater.validation import compare, reference as ref
 
-    case = load(f"lobovsky_{dimensions}d")
-    case["resolution"]["spacing"] = spacing
-    sim = _simulation(case, f"lobovsky_{dimensions}d")
-    t0 = time.perf_counter()
-    stopped = None
-    try:
-        sim.run(until=until, output=out / f"lobovsky_{dimensions}d", progress=False)
-    except RuntimeError as e:  # report what was reached
-        stopped = str(e)
-        print(f"Lobovsky {dimensions}D: {e}", flush=True)
-    wall = time.perf_counter() - t0
-    p = sim.probes
-    t = p["time"]
-    rec = {}
-    window = (0.35, min(until, 0.6))
-    for k, sensor in enumerate((1, 2)):
-        te, pe = ref.lobovsky_pressure(sensor)
-        sim_stats = compare.pressure_peak_and_impulse(t, p[f"p{k}"], window)
-        exp_stats = compare.pressure_peak_and_impulse(te, pe, window)
-        rec[f"sensor{sensor}_peak_Pa"] = sim_stats["peak"]
-        rec[f"sensor{sensor}_peak_experiment_Pa"] = exp_stats["peak"]
-        rec[f"sensor{sensor}_t_peak_s"] = sim_stats["t_peak"]
-        rec[f"sensor{sensor}_t_peak_experiment_s"] = exp_stats["t_peak"]
-        rec[f"sensor{sensor}_impulse_Pa_s"] = sim_stats["impulse"]
-        rec[f"sensor{sensor}_impulse_experiment_Pa_s"] = exp_stats["impulse"]
-        rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
-        compare.plot_lobovsky_pressure([(f"greenwater {dimensions}D Δ = {1000 * spacing:g} mm", t, p[f"p{k}"])], sensor,
-                                       out / f"lobovsky_{dimensions}d_sensor{sensor}.png")
-    rec["stopped"] = stopped
-    rec["time_reached_s"] = sim.time
-    return _figures(f"Lobovsky H=300 {dimensions}D Δ={1000 * spacing:g}mm", sim, wall, **rec)
+    records, series = [], {1: [], 2: []}
+    for spacing in spacings:
+        case = load(f"lobovsky_{dimensions}d")
+        case["resolution"]["spacing"] = spacing
+        tag = f"lobovsky_{dimensions}d" + ("" if len(spacings) == 1 else f"_{1000 * spacing:g}mm")
+        sim = _simulation(case, tag)
+        t0 = time.perf_counter()
+        stopped = None
+        try:
+            sim.run(until=until, output=out / tag, progress=False)
+        except RuntimeError as e:  # report what was reached
+            stopped = str(e)
+            print(f"Lobovsky {dimensions}D: {e}", flush=True)
+        wall = time.perf_counter() - t0
+        p = sim.probes
+        t = p["time"]
+        rec = {}
+        window = (0.35, min(until, 0.6))
+        for k, sensor in enumerate((1, 2)):
+            te, pe = ref.lobovsky_pressure(sensor)
+            sim_stats = compare.pressure_peak_and_impulse(t, p[f"p{k}"], window)
+            exp_stats = compare.pressure_peak_and_impulse(te, pe, window)
+            rec[f"sensor{sensor}_peak_Pa"] = sim_stats["peak"]
+            rec[f"sensor{sensor}_peak_experiment_Pa"] = exp_stats["peak"]
+            rec[f"sensor{sensor}_t_peak_s"] = sim_stats["t_peak"]
+            rec[f"sensor{sensor}_t_peak_experiment_s"] = exp_stats["t_peak"]
+            rec[f"sensor{sensor}_impulse_Pa_s"] = sim_stats["impulse"]
+            rec[f"sensor{sensor}_impulse_experiment_Pa_s"] = exp_stats["impulse"]
+            rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
+            series[sensor].append((f"greenwater {dimensions}D Δ = {1000 * spacing:g} mm", t, p[f"p{k}"]))
+        rec["stopped"] = stopped
+        rec["time_reached_s"] = sim.time
+        records.append(_figures(f"Lobovsky H=300 {dimensions}D Δ={1000 * spacing:g}mm", sim, wall, **rec))
+    for sensor in (1, 2):
+        compare.plot_lobovsky_pressure(series[sensor], sensor, out / f"lobovsky_{dimensions}d_sensor{sensor}.png")
+    return records
 
 
 # ---- lid-driven cavity -------------------------------------------------------------------------------------
@@ -260,7 +270,7 @@ def main(argv=None) -> int:
         elif name == "dam_break":
             records += dam_break(out, ratios=(10, 20) if a.quick else (20, 40, 80))
         elif name == "lobovsky":
-            records.append(lobovsky(out, 2, spacing=0.02 if a.quick else 0.01, until=0.6))
+            records += lobovsky_resolutions(out, 2, (0.02,) if a.quick else (0.01, 0.005), until=0.6)
             records.append(lobovsky(out, 3, spacing=0.03 if a.quick else 0.02, until=0.6 if not a.quick else 0.45))
         elif name == "cavity":
             records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)
