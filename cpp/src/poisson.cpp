@@ -89,7 +89,12 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   inv_omega_g_.resize(n);
   bo_.resize(n);
   ops_.renormalisation(kl, bl.data(), o.data(), bo_.data(), inv_omega_l_.data(), nullptr);
-  ops_.renormalisation(kg, bg.data(), nullptr, nullptr, inv_omega_g_.data(), nullptr);
+  if (kg == kl) {  // the sum version: one weighting for both
+    bg = bl;
+    inv_omega_g_ = inv_omega_l_;
+  } else {
+    ops_.renormalisation(kg, bg.data(), nullptr, nullptr, inv_omega_g_.data(), nullptr);
+  }
   b_l_ = bl;
   b_g_ = bg;
 
@@ -168,7 +173,9 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   parent_coefficient_.assign(n, Real(1));
   std::vector<Real> shift(n, Real(0));
   const double eps = options_.diagonal_shift;
-  for (Index i = 0; i < n_; ++i) {
+  // Rows are independent: set up in parallel, degenerate rows flagged then counted.
+  std::vector<std::uint8_t> degenerate(n, 0);
+  parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {
       if (v == LaplacianVariant::sum) {  // S_i of (3.36), then beta_i 2d / S_i
@@ -186,7 +193,7 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
         if (!(s > 0.0)) {  // degenerate: drop the irregularity correction on this row
           bo_[i].setZero();
           s = s_of(bo_[i]);
-          ++degenerate_;
+          degenerate[i] = 1;
         }
         laplacian_factor_[i] = s > 0.0 ? Real(double(beta_[i]) * 2.0 * Dim / s) : Real(0);
       }
@@ -198,7 +205,7 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
       } else {  // isolated or degenerate: the row pins u_i = 0 (counted in degenerate_rows)
         scale_[i] = Real(0);
         shift[i] = Real(-1);
-        ++degenerate_;
+        degenerate[i] = 1;
       }
     } else if (k == BoundaryCondition::dirichlet) {
       diag_[i] = Real(-1);
@@ -216,7 +223,8 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
               Real(1.0 - options_.lambda_laplacian * 0.5 * d * d * double(reaction_[p]) / double(beta_[p]));
       }
     }
-  }
+  });
+  for (auto f : degenerate) degenerate_ += f;
   shift_ = shift;
   if (v != LaplacianVariant::sum) {
     csr_ = assemble();
@@ -227,13 +235,13 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
     visit_weighting(kl, typename SumRows::Store{rows, c.data()});
     coefficients_ = std::move(c);
   }
-  for (Index i = 0; i < n_; ++i) {
+  parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const Row r = row(i);
     double dsum = 0;
     for (std::size_t e = 0; e < r.cols.size(); ++e)
       if (r.cols[e] == i) dsum += r.vals[e];
     diag_[i] = Real(dsum);
-  }
+  });
 }
 
 template <int Dim, class Real>

@@ -379,10 +379,6 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   const double rt = history && dt_previous_ > 0 ? double(dt) / dt_previous_ : 1.0;
   for (Index i = 0; i < nf; ++i) {
     const VecT a = -grad_p[i] / rho + nu * lap_u[i] + gravity_;  // (3.77)
-    if (std::getenv("GW_DEBUG") && a.norm() > Real(1e4))
-      std::fprintf(stderr, "point %d: grad_p %g %g lap_u %g %g p %g neighbours %d quality %d\n", int(i), double(grad_p[i][0]),
-                   double(grad_p[i][1]), double(lap_u[i][0]), double(lap_u[i][1]), double(p[i]),
-                   int(nb.offsets[i + 1] - nb.offsets[i]), int(gq[i]));
     VecT un;
     if (!history || st.velocity_scheme == VelocityScheme::bdf1) {
       un = u_old[i] + dt * a;
@@ -446,9 +442,13 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   // shear makes grad u large there) and the tank blows up within 1 s; with the points keeping
   // their velocity (the PBD moves are a small fraction of Delta) it stays at rest.
   {
-    std::vector<VecT> u_all(cloud_.velocity);
-    std::vector<Mat<Dim, Real>> jac(static_cast<std::size_t>(n));
-    ops->jacobian(lw.gradient, u_all.data(), jac.data());
+    std::vector<VecT> u_all;
+    std::vector<Mat<Dim, Real>> jac;
+    if (st.pbd_velocity_update) {  // the Jacobian only when it is used
+      u_all = cloud_.velocity;
+      jac.resize(static_cast<std::size_t>(n));
+      ops->jacobian(lw.gradient, u_all.data(), jac.data());
+    }
     for (Index i = 0; i < nf; ++i) {
       cloud_.position[i] = fluid[i];
       const VecT shift = fluid[i] - advected[i];
