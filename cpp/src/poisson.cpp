@@ -202,9 +202,11 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
       if (total > 0.0) {
         scale_[i] = Real(1.0 / total);
         shift[i] = Real(-(double(reaction_[i]) / total + eps));
+        diag_[i] = Real(-1.0 + double(shift[i]));  // the normalised off-diagonal sum is 1
       } else {  // isolated or degenerate: the row pins u_i = 0 (counted in degenerate_rows)
         scale_[i] = Real(0);
         shift[i] = Real(-1);
+        diag_[i] = Real(-1);
         degenerate[i] = 1;
       }
     } else if (k == BoundaryCondition::dirichlet) {
@@ -236,6 +238,7 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
     coefficients_ = std::move(c);
   }
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
+    if (v == LaplacianVariant::sum && bc_.kind[i] == BoundaryCondition::interior) return;  // set above
     const Row r = row(i);
     double dsum = 0;
     for (std::size_t e = 0; e < r.cols.size(); ++e)
