@@ -59,6 +59,8 @@ divergence_damping.c_min           eq. (3.70), m/s, >= 0 [0.3]
 divergence_damping.lambda_b        eq. (3.75), >= 0 [1.0]
 divergence_damping.wall_layers     no (3.65) source within this distance of a wall, units of spacing,
                                    >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
+divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
+                                   away from the free surface (closes voids in confined flows), >= 0 [0]
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]
@@ -116,7 +118,7 @@ CASE_DEFAULTS = {
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0},
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0, "density_source": 0.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
@@ -389,6 +391,7 @@ class _Validator:
             "c_min": lambda p, x: self.number(p, x, ge=0, unit="m/s"),
             "lambda_b": lambda p, x: self.number(p, x, ge=0),
             "wall_layers": lambda p, x: self.number(p, x, ge=0, unit="units of spacing"),
+            "density_source": lambda p, x: self.number(p, x, ge=0),
         })
         case["output"], _ = self.section("output", raw.get("output", {}), {
             "directory": self.directory,

@@ -62,10 +62,11 @@ def test_lobovsky_2d_coarse_impact(tmp_path):
 
 
 def test_cavity_coarse(tmp_path):
-    # the all-Neumann (singular) pressure equation of a confined flow solves and the flow stays
-    # bounded; the accuracy against Ghia is measured by `greenwater validate cavity`
-    (rec,) = cases.cavity(tmp_path, resolutions=(20,), until=3.0)
-    assert math.isfinite(rec["rms_u"]) and rec["rms_u"] < 0.6
+    # the all-Neumann (singular) pressure equation of a confined flow: 20^2 points to t = 10 s
+    # (most of the spin-up) within 0.2 rms of Ghia's steady profiles (measured 0.12 for u, 0.14
+    # for v; 50^2 to 30 s, `greenwater validate cavity`: 0.039 and 0.088)
+    (rec,) = cases.cavity(tmp_path, resolutions=(20,), until=10.0)
+    assert rec["rms_u"] < 0.2 and rec["rms_v"] < 0.2
     assert (tmp_path / "cavity_re400_profiles.png").exists()
 
 

@@ -275,6 +275,22 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
       val[i] = rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
     });
   }
+  // Optional density-error source (as in density-invariant ISPH): lap p += rho kappa (1 - rho_i /
+  // rho_rest) / dt^2 with the PBD density of the last step, at points with no free surface within
+  // h. Divergence damping only sees the velocity; in a confined flow a region whose points drift
+  // apart (a void opening) is pulled together only by this term.
+  if (st.density_source > 0) {
+    const Real kappa = Real(st.density_source) * rho / (dt * dt);
+    for (Index i = 0; i < nf; ++i) {
+      if (free_surface_[i] || i >= static_cast<Index>(density_.size())) continue;
+      bool near_surface = false;
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1] && !near_surface; ++k) {
+        const Index j = nb.indices[k];
+        near_surface = free_surface_[j < nf ? j : cloud_.parent[j]] != 0;
+      }
+      if (!near_surface) values[i] += kappa * (Real(1) - density_[i] / rest_density_);
+    }
+  }
   const Real offset = Real(st.free_surface_offset) * delta_;
   for (Index i = 0; i < nf; ++i)
     if (free_surface_[i]) {  // (3.53), p = p_air = 0 at the surface, offset beyond the point
@@ -307,10 +323,30 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   bool any_dirichlet = false;
   for (auto k : bc.kind) any_dirichlet |= k == BoundaryCondition::dirichlet;
   rep.singular = !any_dirichlet;
-  // All-Neumann (confined) flow, §5.2: the pressure is defined up to a constant. The diagonal
-  // shift is raised to 1e-5 so the system is regular; the constant it settles to absorbs the
-  // discrete incompatibility of the right-hand side uniformly, and the warm start keeps it.
-  if (rep.singular) popt.diagonal_shift = std::max(popt.diagonal_shift, 1e-5);
+  // All-Neumann (confined) flow, §5.2: the pressure is defined up to a constant, and a solution
+  // exists only if the sources balance the wall fluxes (Gauss: sum of lap p dV = sum of dp/dn dA).
+  // The discrete right-hand side does not: left alone, the shifted system's constant grows to
+  // (mismatch / eps) and eps times it acts as a spurious uniform source and wall gradient
+  // (measured, 50^2 cavity: a pressure level of 3e3 Pa against differences of 1e-2 Pa, interior
+  // points driven to 1.7 times the lid speed). So the interior sources are shifted by their
+  // mean mismatch first; the diagonal shift (1e-5) then only fixes the constant.
+  if (rep.singular) {
+    popt.diagonal_shift = std::max(popt.diagonal_shift, 1e-5);
+    double source = 0, flux = 0;
+    Index interior = 0;
+    for (Index i = 0; i < nf; ++i)
+      if (bc.kind[i] == BoundaryCondition::interior) {
+        source += double(values[i]);
+        ++interior;
+      }
+    for (Index b = nf; b < n; ++b)
+      if (bc.kind[b] == BoundaryCondition::neumann) flux += double(values[b]);
+    if (interior > 0) {
+      const Real shift = Real((flux / double(delta_) - source) / double(interior));  // dA / dV = 1 / Delta
+      for (Index i = 0; i < nf; ++i)
+        if (bc.kind[i] == BoundaryCondition::interior) values[i] += shift;
+    }
+  }
   auto poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, PoissonCoefficients<Dim, Real>{}, popt);
   if (!rep.singular) {
     // Every clump needs a Dirichlet point (§3.6.2): a clump without one gets its representative.
