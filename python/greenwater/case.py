@@ -61,6 +61,8 @@ divergence_damping.wall_layers     no (3.65) source within this distance of a wa
                                    >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
                                    away from the free surface (closes voids in confined flows), >= 0 [0]
+divergence_damping.lambda_v        eq. (3.74), the wall-normal velocity feedback at the rate
+                                   lambda_v / dt, 0 <= x <= 1 [0]
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]
@@ -118,7 +120,7 @@ CASE_DEFAULTS = {
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0, "density_source": 0.0},
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
@@ -392,6 +394,7 @@ class _Validator:
             "lambda_b": lambda p, x: self.number(p, x, ge=0),
             "wall_layers": lambda p, x: self.number(p, x, ge=0, unit="units of spacing"),
             "density_source": lambda p, x: self.number(p, x, ge=0),
+            "lambda_v": lambda p, x: self.number(p, x, ge=0, le=1),
         })
         case["output"], _ = self.section("output", raw.get("output", {}), {
             "directory": self.directory,

@@ -298,7 +298,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
       const Real load = -free_surface_normal_[i].dot(gravity_);
       values[i] = rho * offset * std::max(Real(0), load);
     }
-  const Real lb = Real(st.lambda_b);
+  const Real lb = Real(st.lambda_b), lv = Real(st.lambda_b_velocity);
   for (Index b = nf; b < n; ++b) {
     const Index p = cloud_.parent[b];
     const VecT nrm = cloud_.normal[b];
@@ -315,6 +315,10 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     const VecT ccu = grad_div[p] - lap_u[p];
     const VecT dgdt = cloud_.acceleration[b];
     values[b] = rho * nrm.dot(gravity_ - nu * ccu - (Real(1) + lb) * dgdt + lb * cloud_.acceleration[p]);
+    // (3.74), the velocity form of the feedback: the parent's normal velocity relative to the wall
+    // relaxes at the rate lambda_v / dt (it does not flip the sign of the wall-normal acceleration
+    // every step as the acceleration form (3.75) does at lambda_B = 1).
+    if (lv > 0) values[b] += rho * (lv / dt) * nrm.dot(cloud_.velocity[p] - cloud_.velocity[b]);
   }
 
   PoissonOptions popt;

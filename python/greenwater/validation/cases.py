@@ -57,8 +57,9 @@ def _figures(label: str, sim, wall: float, **errors) -> dict:
 
 # ---- still water -------------------------------------------------------------------------------------------
 def still_water(out: Path, dimensions: int = 2, spacing: float | None = None, until: float = 2.0) -> dict:
-    """Hydrostatic tank: probe pressure against rho g h (h below the measured free surface), the largest
-    spurious speed against sqrt(g H), volume drift, points lost."""
+    """Hydrostatic tank: probe pressure against rho g h, h below the initial free surface and below the
+    measured one (wave probe w0: the surface settles as the wall layers pack), the largest spurious
+    speed against sqrt(g H), volume drift, points lost."""
     case = load(f"still_water_{dimensions}d")
     if spacing:
         case["resolution"]["spacing"] = spacing
@@ -71,14 +72,18 @@ def still_water(out: Path, dimensions: int = 2, spacing: float | None = None, un
     probes = np.asarray(case["probes"], float)
     p = sim.probes
     last = slice(-max(1, len(p["time"]) // 20), None)  # the last 5 % of the run, averaged
-    errors = []
+    errors, errors_surface = [], []
+    surface = float(np.nanmean(p["w0"][last])) if "w0" in p else depth  # the measured free surface
     for k, q in enumerate(probes):
         exact = rho * G * (depth - q[-1])
         errors.append(float(np.mean(p[f"p{k}"][last]) / exact - 1))
+        errors_surface.append(float(np.mean(p[f"p{k}"][last]) / (rho * G * (surface - q[-1])) - 1))
     speed = np.asarray(sim.log["max_speed"], float)
     vol = np.asarray(sim.log["volume"], float)
     rec = _figures(f"still water {dimensions}D", sim, wall,
                    pressure_error_max=float(max(abs(e) for e in errors)),
+                   pressure_error_vs_measured_surface_max=float(max(abs(e) for e in errors_surface)),
+                   surface_settlement_m=float(depth - surface),
                    spurious_speed_over_sqrt_gH=float(speed[len(speed) // 2:].max() / math.sqrt(G * depth)),
                    volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))),
                    points_removed=int(sim.last_summary["points_removed"]))

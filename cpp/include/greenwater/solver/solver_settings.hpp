@@ -44,6 +44,7 @@ struct SolverSettings {
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
   double c_min = 0.0;               // m/s, floor of the damping speed
   double lambda_b = 1.0;            // boundary feedback of (3.75)
+  double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
 
