@@ -70,7 +70,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
                                     "preconditioner": "jacobi"}
     assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
-        "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "max": None, "initial": None}}
+        "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
     assert c["reordering"] == {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False}

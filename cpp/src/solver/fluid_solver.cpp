@@ -154,7 +154,7 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
   double umax = 0;
   for (Index i = 0; i < n; ++i) umax = std::max(umax, double(u[i].norm()));
   if (umax > 0) dt = std::max(dt, 0.05 * st.cfl * d / umax);
-  if (st.viscosity > 0) dt = std::min(dt, 0.5 * std::pow(0.5, Dim) * d * d / st.viscosity);
+  if (st.viscosity > 0) dt = std::min(dt, st.viscous_safety * std::pow(0.5, Dim) * d * d / st.viscosity);
   double amax = double(gravity_.norm());
   for (Index i = 0; i < n; ++i) amax = std::max(amax, double(cloud_.acceleration[i].norm()));
   if (amax > 0) dt = std::min(dt, std::sqrt(0.1 * d / amax));

@@ -214,18 +214,28 @@ def cavity(out: Path, resolutions=(50, 100), until: float = 30.0) -> list:
         c["resolution"]["spacing"] = 1.0 / n
         sim = _simulation(c, f"cavity_{n}")
         t0 = time.perf_counter()
-        sim.run(until=until, output=out / f"cavity_{n}", progress=False)
+        stopped = None
+        try:
+            sim.run(until=until, output=out / f"cavity_{n}", progress=False)
+        except RuntimeError as e:  # report how far it got; no profile from a collapsed cloud
+            stopped = str(e)
+            print(f"cavity {n}x{n}: {e}", flush=True)
         wall = time.perf_counter() - t0
+        if stopped:
+            records.append(_figures(f"cavity Re=400 {n}x{n}", sim, wall, stopped=stopped, time_reached_s=sim.time,
+                                    rms_u=math.nan, rms_v=math.nan))
+            continue
         y, u = _centreline(sim, 0, 0)
         x, v = _centreline(sim, 1, 1)
         eu, ev = compare.profile_error(y, u, gy, gu), compare.profile_error(x, v, gx, gv)
         su.append((f"greenwater {n}²", y, u))
         sv.append((f"greenwater {n}²", x, v))
         records.append(_figures(f"cavity Re=400 {n}x{n}", sim, wall, rms_u=eu["rms"], max_u=eu["max_abs"],
-                                rms_v=ev["rms"], max_v=ev["max_abs"]))
+                                rms_v=ev["rms"], max_v=ev["max_abs"], stopped=None, time_reached_s=sim.time))
         costs.append(("centreline u rms vs Ghia", wall, eu["rms"]))
     compare.plot_cavity_profiles(su, sv, out / "cavity_re400_profiles.png")
-    compare.plot_error_vs_cost(costs, out / "cavity_re400_error_vs_cost.png", ylabel="rms error of u on x = 0.5")
+    if costs:
+        compare.plot_error_vs_cost(costs, out / "cavity_re400_error_vs_cost.png", ylabel="rms error of u on x = 0.5")
     return records
 
 

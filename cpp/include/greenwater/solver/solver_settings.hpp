@@ -28,6 +28,7 @@ struct SolverSettings {
   double time_step = 0;             // the fixed step, s
   double cfl = 1.8;                 // eps_c of (3.86)
   double min_distance = 0.4;        // Delta_min / Delta of (3.100)
+  double viscous_safety = 0.25;     // dt <= viscous_safety (1/2)^d Delta^2 / nu (explicit viscosity)
   double max_time_step = std::numeric_limits<double>::infinity();
   double initial_time_step = 0;     // 0: from the acceleration bound
   double max_growth = 1.25;         // dt_{n+1} <= max_growth dt_n (keeps BDF2's step ratio r_t bounded)
