@@ -54,7 +54,7 @@ void bind(py::module_& m, const char* name) {
              PoissonOptions opt;
              opt.laplacian = parse_laplacian(variant);
              opt.weighting = {parse_weighting(lap_kernel), parse_weighting(grad_kernel)};
-             opt.positive_stencil = positive_stencil;
+             opt.positive_stencil = positive_stencil ? PositiveStencil::all : PositiveStencil::none;
              opt.diagonal_shift = diagonal_shift;
              opt.neumann = parse_neumann_form(neumann);
              opt.lambda_laplacian = lambda_laplacian;

@@ -53,7 +53,7 @@ SolverSettings settings_of(const py::dict& d) {
                                 "max_error", "jacobi", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
                                 "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
-                                "pbd_relaxation", "pbd_velocity_update", "pbd_take_back", "viscous_safety", "lambda_b_velocity", "density_source", "wall_damping_layers", "pbd_two_sided", "domain_lo", "domain_hi"};
+                                "pbd_relaxation", "pbd_velocity_update", "pbd_take_back", "viscous_safety", "lambda_b_velocity", "density_source", "wall_damping_layers", "positive_stencil", "pbd_two_sided", "domain_lo", "domain_hi"};
   for (auto item : d) {
     const std::string k = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
@@ -103,6 +103,7 @@ SolverSettings settings_of(const py::dict& d) {
   s.lambda_b_velocity = get(d, "lambda_b_velocity", s.lambda_b_velocity);
   s.density_source = get(d, "density_source", s.density_source);
   s.wall_damping_layers = get(d, "wall_damping_layers", s.wall_damping_layers);
+  s.positive_stencil = get(d, "positive_stencil", s.positive_stencil);
   s.pbd_two_sided = get(d, "pbd_two_sided", s.pbd_two_sided);
   if (d.contains("domain_lo") && d.contains("domain_hi") && !d["domain_lo"].is_none()) {
     const auto lo = d["domain_lo"].cast<std::vector<double>>();

@@ -17,6 +17,13 @@ NeumannForm parse_neumann_form(const std::string& name) {
                               "'; choose one of: finite_difference, taylor, linear_extrapolation");
 }
 
+PositiveStencil parse_positive_stencil(const std::string& name) {
+  if (name == "none") return PositiveStencil::none;
+  if (name == "all") return PositiveStencil::all;
+  if (name == "next_to_dirichlet") return PositiveStencil::next_to_dirichlet;
+  throw std::invalid_argument("unknown positive-stencil choice '" + name + "'; choose one of: none, all, next_to_dirichlet");
+}
+
 PoissonStorage parse_poisson_storage(const std::string& name) {
   if (name == "matrix_free") return PoissonStorage::matrix_free;
   if (name == "stored") return PoissonStorage::stored;
@@ -118,6 +125,11 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   p_.assign(n, Vec<Dim, Real>::Zero());
   cb_.assign(v == LaplacianVariant::full_inverse ? n : 0, Mat<Dim, Real>::Zero());
   laplacian_factor_.assign(n, Real(0));
+  clip_.assign(n, options_.positive_stencil == PositiveStencil::all ? 1 : 0);
+  if (options_.positive_stencil == PositiveStencil::next_to_dirichlet)
+    for (Index i = 0; i < n_; ++i)
+      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1] && !clip_[i]; ++k)
+        clip_[i] = bc_.kind[nb.indices[k]] == BoundaryCondition::dirichlet;
   if (v == LaplacianVariant::sph) {
     density_.assign(n, Real(0));
     for (Index i = 0; i < n_; ++i) {
@@ -184,7 +196,7 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
           for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
             const Vec<Dim, Real> xk = x[nb.indices[e]] - x[i];
             const double xb = double(xk.dot(bo));
-            const double c = 1.0 - (options_.positive_stencil && xb > 1.0 ? 1.0 : xb);
+            const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
             s += wl(xk.norm()) * double(xk.squaredNorm()) * c;
           }
           return s;
@@ -313,7 +325,7 @@ typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::interior_co
     switch (v) {
       case LaplacianVariant::sum: {  // (3.57): laplacian_factor already holds beta_i 2d / S_i
         const double xb = double(xij.dot(bo_[i]));
-        const double c = 1.0 - (options_.positive_stencil && xb > 1.0 ? 1.0 : xb);
+        const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
         aij = w_l * (double(laplacian_factor_[i]) * c + double(grad_term_[i].dot(xij)));
         break;
       }
@@ -380,7 +392,7 @@ struct PoissonOperator<Dim, Real>::SumRows {
             op.bc_.parent.data(),
             op.parent_vector_.data(),
             op.parent_coefficient_.data(),
-            op.options_.positive_stencil,
+            op.clip_.data(),
             op.options_.neumann == NeumannForm::linear_extrapolation};
   }
   const Vec<Dim, Real>* x() const { return op.ops_.positions().data(); }

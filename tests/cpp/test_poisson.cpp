@@ -116,7 +116,7 @@ TEST(Poisson, PositiveSumStencilGivesAnMMatrix) {
   EXPECT_TRUE(a.unconstrained_clumps().empty());  // every point reaches a Dirichlet point
   // without the clamp the same cloud has negative off-diagonal entries
   PoissonOptions raw;
-  raw.positive_stencil = false;
+  raw.positive_stencil = PositiveStencil::none;
   const CsrMatrix<double> mr = PoissonOperator<2, double>(*ops, p.bc, {}, raw).assemble();
   int negative = 0;
   for (Index i = 0; i < mr.rows; ++i)

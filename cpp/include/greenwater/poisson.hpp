@@ -48,11 +48,21 @@ enum class PoissonStorage : int {
 
 PoissonStorage parse_poisson_storage(const std::string& name);
 
+/// Which interior rows of the sum version get the positive-stencil clamp (§3.6.2).
+enum class PositiveStencil : std::uint8_t {
+  none = 0,            // no row: every row exact for linear fields
+  all,                 // every row (the thesis)
+  next_to_dirichlet,   // rows with a Dirichlet (free-surface) neighbour only
+};
+PositiveStencil parse_positive_stencil(const std::string& name);
+
 struct PoissonOptions {
   LaplacianVariant laplacian = LaplacianVariant::sum;
   PoissonStorage storage = PoissonStorage::stored;
   LaplacianWeighting weighting = default_weighting(LaplacianVariant::sum);
-  bool positive_stencil = true;  // §3.6.2, sum version
+  // §3.6.2, sum version: c_ij = 1 - min(1, x_ij . B_i o_i) keeps every coefficient positive but
+  // breaks the row's exactness for linear fields where the stencil is one-sided (x . B o > 1).
+  PositiveStencil positive_stencil = PositiveStencil::all;
   double diagonal_shift = 1e-8;  // eps_ii (§3.6.2), relative to the normalised diagonal
   NeumannForm neumann = NeumannForm::taylor;
   double lambda_laplacian = 1.0;  // lambda_L of (3.19), 0 < lambda_L <= 1
@@ -120,6 +130,7 @@ class PoissonOperator {
   std::vector<VecT> m_, p_;               // inversion versions: B^ 1 and B_G t_i; naive: P_i
   std::vector<Real> inv_omega_l_, inv_omega_g_, density_;
   std::vector<Mat<Dim, Real>> b_g_, b_l_;
+  std::vector<std::uint8_t> clip_;  // per row: the positive-stencil clamp applies
   std::vector<Real> coefficients_;  // stored storage: s_i a_ij aligned with the neighbour lists
   bool assembled_ = false;
   CsrMatrix<Real> csr_;

@@ -77,6 +77,7 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   require(!points.empty(), "no fluid points: check fluid.flood_points and the patches");
   for (const auto& p : patches_) require(p.type() == PatchType::solid, "patch '" + p.name() + "' is not solid");
   krylov::parse_method(st.solver);  // throws for an unknown name
+  parse_positive_stencil(st.positive_stencil);
 
   delta_ = Real(st.spacing);
   h_ = Real(st.compact_radius * st.spacing);
@@ -324,6 +325,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   PoissonOptions popt;
   popt.diagonal_shift = st.diagonal_shift;
   popt.lambda_laplacian = st.lambda_laplacian;
+  popt.positive_stencil = parse_positive_stencil(st.positive_stencil);
   bool any_dirichlet = false;
   for (auto k : bc.kind) any_dirichlet |= k == BoundaryCondition::dirichlet;
   rep.singular = !any_dirichlet;

@@ -89,6 +89,38 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
     fs[i] = 1;
     fsn[i] = n;
   });
+  // Free-surface normals next to walls (3.53 uses them for the hydrostatic extrapolation): for
+  // each wall with a boundary point in the stencil, the normal loses its part into the wall (a
+  // free surface cannot face a wall), and a normal within 15 degrees of parallel to the wall
+  // (|n . n_w| < 0.25) is made parallel to it: at a still contact line the surface meets the
+  // wall at right angles, and the one-sided stencil (one row of wall points against several of
+  // fluid) tilts the estimate by up to ~7 degrees. Those tilts lower the Dirichlet values unevenly
+  // and drive a surface jostle, measured on the still-water tanks (no positive-stencil clamp):
+  // 2D H/20 2.2 % -> 0.9 % of sqrt(g H) with the into-wall rule; 3D Delta = 25 mm 4.1 % -> 0.11 %
+  // with both rules (p = 0 on the surface points: 0.11 % too, but first-order pressure).
+  const VecT* nrm = cloud_.normal.data();
+  const Index nfl = n_fluid_;
+  parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
+    if (!fs[i]) return;
+    VecT m = fsn[i];
+    VecT seen[3];
+    int count = 0;
+    for (Index k = off[i]; k < off[i + 1]; ++k) {
+      const Index b = idx[k];
+      if (b < nfl) continue;
+      bool repeat = false;
+      for (int c = 0; c < count; ++c) repeat |= seen[c].dot(nrm[b]) > Real(0.99);
+      if (repeat || count == 3) continue;
+      seen[count++] = nrm[b];
+      const Real into = m.dot(nrm[b]);
+      if (into > Real(0) || std::abs(into) < Real(0.25)) m -= into * nrm[b];
+    }
+    fsn[i] = m;
+  });
+  for (Index i = 0; i < n_fluid_; ++i) {
+    const Real l = fsn[i].norm();  // zero for droplets and fragments (p = p_air exactly)
+    fsn[i] = l > Real(0.1) ? VecT(fsn[i] / l) : VecT::Zero();
+  }
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::detect_free_surface(Operators<D, R>&);

@@ -17,7 +17,7 @@ struct SumPoissonRowData {
   const Index* parent;
   const Vec<Dim, Real>* parent_vector; // linear extrapolation: (d/2) B_p n_b / omega_p, else zero
   const Real* parent_coefficient;      // coefficient of u_p in a Neumann / Robin row (1, or the Taylor reaction term)
-  bool positive_stencil;
+  const std::uint8_t* clip;            // per row: the positive-stencil clamp of §3.6.2 applies
   bool linear_extrapolation;
 };
 
@@ -41,13 +41,12 @@ GW_HOST_DEVICE inline Real boundary_row(const SumPoissonRowData<Dim, Real>& d, c
 }
 
 /// The interior coefficient of neighbour j (3.57) before the row scale s_i: W_ij (beta_i 2d / S_i c_ij + g_i . x_ij),
-/// c_ij = 1 - min(1, x_ij . B_i o_i) with the positive-stencil clamp.
+/// c_ij = 1 - x_ij . B_i o_i, or 1 - min(1, x_ij . B_i o_i) on rows with the positive-stencil clamp.
 template <int Dim, class Real, class K>
-GW_HOST_DEVICE inline Real sum_coefficient(const SumPoissonRowData<Dim, Real>& d, const Vec<Dim, Real>& bo,
-                                           const Vec<Dim, Real>& g, Real lf, const Vec<Dim, Real>& xij, Real r,
-                                           Real inv_radius) {
+GW_HOST_DEVICE inline Real sum_coefficient(bool clip, const Vec<Dim, Real>& bo, const Vec<Dim, Real>& g, Real lf,
+                                           const Vec<Dim, Real>& xij, Real r, Real inv_radius) {
   const Real xb = xij.dot(bo);
-  const Real c = Real(1) - (d.positive_stencil && xb > Real(1) ? Real(1) : xb);
+  const Real c = Real(1) - (clip && xb > Real(1) ? Real(1) : xb);
   return K::w(r * inv_radius) * (lf * c + g.dot(xij));
 }
 
@@ -71,9 +70,10 @@ struct SumPoissonApplyKernel {
     const Vec<Dim, Real> g = d.grad_term[i];
     const Real lf = d.laplacian_factor[i];
     const Real ui = u[i];
+    const bool clip = d.clip[i] != 0;
     Real acc(0);
     for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-      acc += sum_coefficient<Dim, Real, K>(d, bo, g, lf, xij, r, inv_radius) * (u[j] - ui);
+      acc += sum_coefficient<Dim, Real, K>(clip, bo, g, lf, xij, r, inv_radius) * (u[j] - ui);
     });
     y[i] = d.scale[i] * acc + d.shift[i] * ui;
   }
@@ -94,9 +94,10 @@ struct SumPoissonCoefficientKernel {
     const Vec<Dim, Real> bo = d.bo[i];
     const Vec<Dim, Real> g = d.grad_term[i];
     const Real lf = d.laplacian_factor[i];
+    const bool clip = d.clip[i] != 0;
     Index e = nb.offsets[i];
     for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index, const Vec<Dim, Real>& xij, Real r) {
-      coefficients[e++] = interior ? d.scale[i] * sum_coefficient<Dim, Real, K>(d, bo, g, lf, xij, r, inv_radius) : Real(0);
+      coefficients[e++] = interior ? d.scale[i] * sum_coefficient<Dim, Real, K>(clip, bo, g, lf, xij, r, inv_radius) : Real(0);
     });
   }
 };

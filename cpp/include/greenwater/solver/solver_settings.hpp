@@ -40,6 +40,7 @@ struct SolverSettings {
   bool jacobi = true;               // diagonal preconditioner (appendix D)
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
+  std::string positive_stencil = "all";  // §3.6.2 clamp on which rows: none | all | next_to_dirichlet
 
   // ---- divergence damping (3.70), (3.75) ----
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
