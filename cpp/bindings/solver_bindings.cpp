@@ -5,6 +5,7 @@
 
 #include "greenwater/flood_fill.hpp"
 #include "greenwater/geometry.hpp"
+#include "greenwater/poisson.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
 #include "numpy_views.hpp"
 
@@ -104,6 +105,11 @@ SolverSettings settings_of(const py::dict& d) {
   s.density_source = get(d, "density_source", s.density_source);
   s.wall_damping_layers = get(d, "wall_damping_layers", s.wall_damping_layers);
   s.positive_stencil = get(d, "positive_stencil", s.positive_stencil);
+  try {
+    parse_positive_stencil(s.positive_stencil);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("positive_stencil: ") + e.what());
+  }
   s.pbd_two_sided = get(d, "pbd_two_sided", s.pbd_two_sided);
   if (d.contains("domain_lo") && d.contains("domain_hi") && !d["domain_lo"].is_none()) {
     const auto lo = d["domain_lo"].cast<std::vector<double>>();

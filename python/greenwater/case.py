@@ -31,6 +31,11 @@ pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrc
 pressure_solver.max_iterations     integer >= 1 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "jacobi" | "none" ["jacobi"]
+pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "none" | "all" |
+                                   "next_to_dirichlet" ["none"]; the clamp breaks the rows'
+                                   exactness for linear fields next to walls (hydrostatic pressure
+                                   1.8 % (2D) / 5.5 % (3D) off in the still-water tanks), "all" suits
+                                   confined flows (the cavity)
 integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [2]
 integration.position               1, 2, or 3 = jerk-corrected, eq. (3.89) [2]
 integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
@@ -57,7 +62,10 @@ free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see 
 free_surface.scan_radius           scan-sphere radius R / spacing (section 3.5.2), 0 < x < 1 [0.8]
 divergence_damping.lambda_c        eq. (3.70), >= 0 [1.0]
 divergence_damping.c_min           eq. (3.70), m/s, >= 0 [0.3]
-divergence_damping.lambda_b        eq. (3.75), >= 0 [1.0]
+divergence_damping.lambda_b        eq. (3.75), >= 0 [0.25]; the wall-normal acceleration error is
+                                   multiplied by -lambda_b each step: 1 never damps it (the
+                                   Lobovsky impact signal flips sign every step and, without the
+                                   positive-stencil clamp, blows up)
 divergence_damping.wall_layers     no (3.65) source within this distance of a wall, units of spacing,
                                    >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
@@ -113,7 +121,7 @@ CASE_DEFAULTS = {
     "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
          "gravity": "gravity", "end_time": None},
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
-    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "jacobi"},
+    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "jacobi", "positive_stencil": "none"},
     "integration": {"velocity": 2, "position": 2},
     "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4,
                               "max": None, "initial": None, "viscous": 0.25},
@@ -121,7 +129,7 @@ CASE_DEFAULTS = {
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0},
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
@@ -371,6 +379,7 @@ class _Validator:
             "max_iterations": lambda p, x: self.number(p, x, ge=1, integer=True),
             "max_error": lambda p, x: self.number(p, x, gt=0, lt=1),
             "preconditioner": lambda p, x: self.choice(p, x, ("jacobi", "none")),
+            "positive_stencil": lambda p, x: self.choice(p, x, ("none", "all", "next_to_dirichlet")),
         })
         case["integration"] = self.integration(raw.get("integration", {}))
         case["resolution"], _ = self.section("resolution", raw.get("resolution", {}), {

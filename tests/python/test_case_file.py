@@ -68,14 +68,14 @@ def test_minimal_2d_case_gets_every_default():
     assert c["fluid"] == {"density": 1000.0, "viscosity": 1e-6, "flood_points": [[0.5, 0.2]],
                           "initial_velocity": [0.0, 0.0]}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
-                                    "preconditioner": "jacobi"}
+                                    "preconditioner": "jacobi", "positive_stencil": "none"}
     assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
         "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
     assert c["reordering"] == {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False}
     assert c["free_surface"] == {"detect": True, "threshold": 0.5, "scan_radius": 0.8}
-    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 1.0, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0}
+    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0}
     assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True}
     assert c["patches"]["tank"] == {
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],

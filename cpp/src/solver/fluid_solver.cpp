@@ -313,6 +313,10 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     bc.parent[b] = p;
     // (3.75): n.grad p = rho n.[f - nu curl curl u - (1 + lambda_B) dg/dt + lambda_B a], with
     // curl curl u = grad(div u) - lap u (2.23) at the parent and a the parent's last acceleration.
+    // The parent's next wall-normal acceleration is then n.[(1 + lambda_B) dg/dt - lambda_B a_n], so
+    // its error against dg/dt is multiplied by -lambda_B each step: lambda_B = 1 (the thesis) never
+    // damps it. Measured (Lobovsky 2D, 10 mm): the impact signal flips sign every step at 1
+    // (oscillation index 13), and without the positive-stencil clamp it blows up; default 0.25.
     const VecT ccu = grad_div[p] - lap_u[p];
     const VecT dgdt = cloud_.acceleration[b];
     values[b] = rho * nrm.dot(gravity_ - nu * ccu - (Real(1) + lb) * dgdt + lb * cloud_.acceleration[p]);

@@ -40,12 +40,12 @@ struct SolverSettings {
   bool jacobi = true;               // diagonal preconditioner (appendix D)
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
-  std::string positive_stencil = "all";  // §3.6.2 clamp on which rows: none | all | next_to_dirichlet
+  std::string positive_stencil = "none";  // §3.6.2 clamp on which rows: none | all | next_to_dirichlet (poisson.hpp)
 
   // ---- divergence damping (3.70), (3.75) ----
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
   double c_min = 0.0;               // m/s, floor of the damping speed
-  double lambda_b = 1.0;            // boundary feedback of (3.75)
+  double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (fluid_solver.cpp)
   double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
