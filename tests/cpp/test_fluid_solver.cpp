@@ -128,15 +128,40 @@ TEST(FluidSolver, StillWaterStaysHydrostatic) {
   Tank t = still_tank(d);
   SolverSettings s;
   s.spacing = d;
-  s.c_min = 0.3;
   FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
   StepReport r;
   while (solver.time() < 0.5) r = solver.step();
   const double p = solver.sample_pressure({V2(0.5, 0.1)})[0];
-  EXPECT_NEAR(p / (1000 * 9.81 * 0.4), 1.0, 0.03);
-  EXPECT_LT(r.max_speed, 0.06 * std::sqrt(9.81 * 0.5));
+  EXPECT_NEAR(p / (1000 * 9.81 * 0.4), 1.0, 0.005);
+  EXPECT_LT(r.max_speed, 0.01 * std::sqrt(9.81 * 0.5));
   EXPECT_EQ(solver.total_removed(), 0);
   EXPECT_NEAR(solver.fluid_volume() / 0.5, 1.0, 5e-3);
+}
+
+/// The first step's pressure on the lattice at rest against rho g (H - y) at every fluid point,
+/// relative to rho g H.
+double hydrostatic_error(const std::string& positive_stencil) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  SolverSettings s;
+  s.spacing = d;
+  s.positive_stencil = positive_stencil;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  solver.step();
+  const auto& c = solver.cloud();
+  double worst = 0;
+  for (Index i = 0; i < solver.fluid_size(); ++i)
+    worst = std::max(worst, std::abs(c.pressure[i] - 1000 * 9.81 * (0.5 - c.position[i].y())));
+  return worst / (1000 * 9.81 * 0.5);
+}
+
+TEST(FluidSolver, HydrostaticPressureIsExactWithoutThePositiveStencilClamp) {
+  // Every row is exact for linear fields (the sum Laplacian, the Taylor Neumann rows, the
+  // hydrostatic Dirichlet extrapolation with normals at right angles to the walls), so the
+  // discrete solution is rho g (H - y) up to the solver's tolerance. The clamp of §3.6.2
+  // changes the one-sided rows next to the walls and the pressure is off by percents.
+  EXPECT_LT(hydrostatic_error("none"), 1e-4);
+  EXPECT_GT(hydrostatic_error("all"), 1e-2);
 }
 
 TEST(FluidSolver, BadSettingsNameTheField) {

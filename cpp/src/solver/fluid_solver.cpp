@@ -11,6 +11,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/SVD>
+
 #include "greenwater/krylov.hpp"
 #include "greenwater/morton.hpp"
 #include "greenwater/parallel.hpp"
@@ -608,15 +610,32 @@ std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT
   const NeighbourLists nb = find_neighbours_at<Dim, Real>(Span<const VecT>{cloud_.position.data(), n},
                                                           Span<const VecT>{at.data(), static_cast<Index>(at.size())}, h_);
   const Weighting w = default_weighting(LaplacianVariant::sum).gradient;
+  // Moving least squares of degree 1 about the probe, exact for linear fields (a probe on a
+  // wall or near the floor has a one-sided stencil: the Shepard mean (3.4) is off by the
+  // stencil's offset times the gradient, 1 % of rho g h 2 Delta above the floor of the still-water
+  // tank at Delta = H/10). Falls back to the Shepard mean where the fit is singular.
+  using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
+  using B = Eigen::Matrix<double, Dim + 1, 1>;
   for (std::size_t q = 0; q < at.size(); ++q) {
+    M a = M::Zero();
+    B rhs = B::Zero();
     double sw = 0, sp = 0;
     for (Index k = nb.offsets[q]; k < nb.offsets[q + 1]; ++k) {
       const Index j = nb.indices[k];
-      const double wj = weight(w, double((cloud_.position[j] - at[q]).norm() / h_));  // (3.4)
+      const VecT d = cloud_.position[j] - at[q];
+      const double wj = weight(w, double(d.norm() / h_));
+      B e;
+      e[0] = 1;
+      for (int c = 0; c < Dim; ++c) e[c + 1] = double(d[c] / h_);
+      a += wj * e * e.transpose();
+      rhs += wj * double(cloud_.pressure[j]) * e;
       sw += wj;
       sp += wj * double(cloud_.pressure[j]);
     }
-    out[q] = sw > 0 ? Real(sp / sw) : Real(0);
+    if (!(sw > 0)) continue;
+    const Eigen::JacobiSVD<M> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const auto& sv = svd.singularValues();
+    out[q] = sv[Dim] > 1e-6 * sv[0] ? Real(svd.solve(rhs)[0]) : Real(sp / sw);
   }
   return out;
 }
