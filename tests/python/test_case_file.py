@@ -268,3 +268,12 @@ def test_load_case_reports_keys_given_twice(tmp_path):
     path.write_text(json.dumps(case_2d())[:-1] + ', "dimensions": 2}')
     with pytest.raises(CaseError, match="dimensions: given more than once"):
         load_case(path)
+
+
+def test_positive_stencil_choice_names_the_field():
+    raw = case_2d()
+    raw["pressure_solver"] = {"positive_stencil": "everywhere"}
+    errors = errors_of(raw)
+    assert any(e.startswith("pressure_solver.positive_stencil") and "all" in e for e in errors), errors
+    raw["pressure_solver"] = {"positive_stencil": "next_to_dirichlet"}
+    assert validate_case(raw)["pressure_solver"]["positive_stencil"] == "next_to_dirichlet"

@@ -27,22 +27,23 @@ def still_case(spacing=0.05):
 
 def test_still_water_2d_hydrostatic(tmp_path):
     rec = cases.still_water(tmp_path, 2, spacing=0.025, until=2.0)
-    # Delta = H/20, 2 s: pressure within 2.5 % of rho g h, spurious speed below 2 % of sqrt(g H)
-    # (measured 1.75 % and 1.2 %; at H/40, `greenwater validate still_water`: 0.70 % and 0.34 %)
-    assert rec["pressure_error_max"] < 0.025
-    assert rec["spurious_speed_over_sqrt_gH"] < 0.02
+    # The targets at Delta = H/20 after 2 s: pressure within 1 % of rho g h, spurious speed
+    # below 1 % of sqrt(g H), volume within 0.5 % (measured 0.01 %, 0.00 %, 0.00 %: every row of
+    # the pressure equation is exact for the hydrostatic field, see docs/architecture.md)
+    assert rec["pressure_error_max"] < 0.01
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.01
     assert rec["volume_drift_max"] < 0.005
     assert rec["points_removed"] == 0
     assert (tmp_path / "still_water_2d.png").stat().st_size > 0
 
 
 def test_still_water_3d_hydrostatic(tmp_path):
-    # Delta = H/20, 0.5 s: pressure 2.5 %, largest speed 3.8 % sqrt(g H) (measured; after 2 s,
-    # `greenwater validate still_water`: 5.8 % and 4.4 %, not yet within the 1 % targets)
-    rec = cases.still_water(tmp_path, 3, spacing=0.025, until=0.5)
-    assert rec["pressure_error_max"] < 0.05
-    assert rec["spurious_speed_over_sqrt_gH"] < 0.06
-    assert rec["volume_drift_max"] < 0.01
+    # The same targets in the 3D tank, Delta = 25 mm (H/12, 3072 points), 2 s (measured 0.01 %,
+    # 0.01 %, 0.02 %; 11 s)
+    rec = cases.still_water(tmp_path, 3, spacing=0.025, until=2.0)
+    assert rec["pressure_error_max"] < 0.01
+    assert rec["spurious_speed_over_sqrt_gH"] < 0.01
+    assert rec["volume_drift_max"] < 0.005
     assert rec["points_removed"] == 0
 
 
@@ -55,18 +56,23 @@ def test_dam_break_surge_front(tmp_path):
 
 
 def test_lobovsky_2d_coarse_impact(tmp_path):
-    rec = cases.lobovsky(tmp_path, 2, spacing=0.02, until=0.6)
-    assert math.isfinite(rec["sensor1_peak_Pa"]) and rec["sensor1_peak_Pa"] > 1000
-    assert rec["sensor1_impulse_Pa_s"] > 0
+    # Delta = 10 mm (1800 points, 5 s). Measured: peak 7.0 kPa at 0.460 s (experiment 9.0 kPa at
+    # 0.429 s), impulse 454 Pa s (647), oscillation index 2.0 (1.4). With the thesis's lambda_B = 1
+    # the signal flips sign every step after impact (index 13).
+    rec = cases.lobovsky(tmp_path, 2, spacing=0.01, until=0.6)
+    assert abs(rec["sensor1_t_peak_s"] - rec["sensor1_t_peak_experiment_s"]) < 0.04
+    assert 0.5 < rec["sensor1_peak_Pa"] / rec["sensor1_peak_experiment_Pa"] < 2.0
+    assert 0.6 < rec["sensor1_impulse_Pa_s"] / rec["sensor1_impulse_experiment_Pa_s"] < 1.2
+    assert rec["sensor1_oscillation_index"] < 3.0
     assert (tmp_path / "lobovsky_2d_sensor1.png").exists()
 
 
 def test_cavity_coarse(tmp_path):
     # the all-Neumann (singular) pressure equation of a confined flow: 20^2 points to t = 10 s
-    # (most of the spin-up) within 0.2 rms of Ghia's steady profiles (measured 0.12 for u, 0.14
-    # for v; 50^2 to 30 s, `greenwater validate cavity`: 0.039 and 0.088)
+    # (most of the spin-up) within 0.2 rms of Ghia's steady profiles (50^2 to 30 s,
+    # `greenwater validate cavity`: 0.034 and 0.056)
     (rec,) = cases.cavity(tmp_path, resolutions=(20,), until=10.0)
-    assert rec["rms_u"] < 0.2 and rec["rms_v"] < 0.2
+    assert rec["rms_u"] < 0.2 and rec["rms_v"] < 0.2  # measured 0.11 and 0.11
     assert (tmp_path / "cavity_re400_profiles.png").exists()
 
 
