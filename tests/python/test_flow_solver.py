@@ -56,11 +56,11 @@ def test_dam_break_surge_front(tmp_path):
 
 
 def test_lobovsky_2d_coarse_impact(tmp_path):
-    # Delta = 10 mm (1800 points, 5 s). Measured: peak 7.0 kPa at 0.460 s (experiment 9.0 kPa at
-    # 0.429 s), impulse 454 Pa s (647), oscillation index 2.0 (1.4). With the thesis's lambda_B = 1
+    # Delta = 10 mm (1800 points, 5 s). Measured: peak 7.0 kPa (experiment 9.0 kPa), impulse 454
+    # Pa s (647), oscillation index 2.0 (1.4). With the thesis's lambda_B = 1
     # the signal flips sign every step after impact (index 13).
     rec = cases.lobovsky(tmp_path, 2, spacing=0.01, until=0.6)
-    assert abs(rec["sensor1_t_peak_s"] - rec["sensor1_t_peak_experiment_s"]) < 0.04
+    assert abs(rec["sensor1_t_impact_s"] - rec["sensor1_t_impact_experiment_s"]) < 0.02
     assert 0.5 < rec["sensor1_peak_Pa"] / rec["sensor1_peak_experiment_Pa"] < 2.0
     assert 0.6 < rec["sensor1_impulse_Pa_s"] / rec["sensor1_impulse_experiment_Pa_s"] < 1.2
     assert rec["sensor1_oscillation_index"] < 3.0

@@ -192,6 +192,16 @@ def test_pressure_peak_and_impulse_of_a_half_sine():
     assert compare.pressure_peak_and_impulse(t[order], p[order])["impulse"] == pytest.approx(out["impulse"])
 
 
+def test_first_crossing_of_a_half_sine():
+    A, T0, T = 5000.0, 0.4, 0.02
+    t = np.linspace(0.0, 1.0, 200001)
+    p = np.where((t >= T0) & (t <= T0 + T), A * np.sin(np.pi * (t - T0) / T), 0.0)
+    # A sin(pi s / T) = A / 4 at s = T asin(1/4) / pi
+    assert compare.first_crossing(t, p, 0.25 * A) == pytest.approx(T0 + T * np.arcsin(0.25) / np.pi, abs=1e-6)
+    assert math.isnan(compare.first_crossing(t, p, 2 * A))
+    assert math.isnan(compare.first_crossing(t, p, 0.25 * A, t_window=(0.0, 0.3)))
+
+
 def test_oscillation_index_smooth_and_noisy():
     t = np.linspace(0.0, 1.0, 4001)
     hump = np.exp(-(((t - 0.5) / 0.08) ** 2))

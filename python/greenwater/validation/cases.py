@@ -175,6 +175,10 @@ def lobovsky_resolutions(out: Path, dimensions: int, spacings, until: float = 0.
             rec[f"sensor{sensor}_peak_experiment_Pa"] = exp_stats["peak"]
             rec[f"sensor{sensor}_t_peak_s"] = sim_stats["t_peak"]
             rec[f"sensor{sensor}_t_peak_experiment_s"] = exp_stats["t_peak"]
+            # arrival: the first rise through a quarter of the experimental peak
+            level = 0.25 * exp_stats["peak"]
+            rec[f"sensor{sensor}_t_impact_s"] = compare.first_crossing(t, p[f"p{k}"], level, window)
+            rec[f"sensor{sensor}_t_impact_experiment_s"] = compare.first_crossing(te, pe, level, window)
             rec[f"sensor{sensor}_impulse_Pa_s"] = sim_stats["impulse"]
             rec[f"sensor{sensor}_impulse_experiment_Pa_s"] = exp_stats["impulse"]
             rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
@@ -286,7 +290,10 @@ def main(argv=None) -> int:
             records += dam_break(out, ratios=(10, 20) if a.quick else (20, 40, 80))
         elif name == "lobovsky":
             records += lobovsky_resolutions(out, 2, (0.02,) if a.quick else (0.01, 0.005), until=0.6)
-            records.append(lobovsky(out, 3, spacing=0.03 if a.quick else 0.02, until=0.6 if not a.quick else 0.45))
+            if a.quick:
+                records.append(lobovsky(out, 3, spacing=0.03, until=0.45))
+            else:  # 3150 and 27000 points; the second takes about 11 min on 2 cores
+                records += lobovsky_resolutions(out, 3, (0.02, 0.01), until=0.6)
         elif name == "cavity":
             records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)
         elif name == "determinism":

@@ -20,6 +20,7 @@ from greenwater.validation import reference
 __all__ = [
     "surge_front_error",
     "pressure_peak_and_impulse",
+    "first_crossing",
     "oscillation_index",
     "profile_error",
     "plot_surge_front",
@@ -165,6 +166,22 @@ def pressure_peak_and_impulse(t, p, t_window=None) -> dict:
         "t_10": t10,
         "t_90": t90,
     }
+
+
+def first_crossing(t, p, level, t_window=None) -> float:
+    """The first time in ``t_window`` at which p rises through ``level`` (linear interpolation
+    between samples; NaN if it never does). For an impact signal with level = a fraction of the
+    experimental peak, the arrival time of the impact, which unlike t_peak does not jump between
+    the spikes of a noisy signal."""
+    ts, ps = _as_series(t, p, "pressure signal")
+    tw, pw = _window(ts, ps, t_window)
+    above = np.nonzero(pw >= level)[0]
+    if above.size == 0:
+        return math.nan
+    k = int(above[0])
+    if k == 0:
+        return float(tw[0])
+    return float(tw[k - 1] + (level - pw[k - 1]) * (tw[k] - tw[k - 1]) / (pw[k] - pw[k - 1]))
 
 
 def oscillation_index(t, p, t_window=None) -> float:
