@@ -613,13 +613,16 @@ std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT
   // Moving least squares of degree 1 about the probe, exact for linear fields (a probe on a
   // wall or near the floor has a one-sided stencil: the Shepard mean (3.4) is off by the
   // stencil's offset times the gradient, 1 % of rho g h 2 Delta above the floor of the still-water
-  // tank at Delta = H/10). Falls back to the Shepard mean where the fit is singular.
+  // tank at Delta = H/10). Falls back to the Shepard mean where the fit is singular, and is kept
+  // within the range of the neighbours' values: with a few points on one side (a jet tip
+  // reaching a wall probe) the extrapolated fit gave -24 kPa spikes (Lobovsky 2D, 10 mm).
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
   using B = Eigen::Matrix<double, Dim + 1, 1>;
   for (std::size_t q = 0; q < at.size(); ++q) {
     M a = M::Zero();
     B rhs = B::Zero();
     double sw = 0, sp = 0;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (Index k = nb.offsets[q]; k < nb.offsets[q + 1]; ++k) {
       const Index j = nb.indices[k];
       const VecT d = cloud_.position[j] - at[q];
@@ -631,11 +634,15 @@ std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT
       rhs += wj * double(cloud_.pressure[j]) * e;
       sw += wj;
       sp += wj * double(cloud_.pressure[j]);
+      if (wj > 0) {
+        lo = std::min(lo, double(cloud_.pressure[j]));
+        hi = std::max(hi, double(cloud_.pressure[j]));
+      }
     }
     if (!(sw > 0)) continue;
     const Eigen::JacobiSVD<M> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const auto& sv = svd.singularValues();
-    out[q] = sv[Dim] > 1e-6 * sv[0] ? Real(svd.solve(rhs)[0]) : Real(sp / sw);
+    out[q] = sv[Dim] > 1e-6 * sv[0] ? Real(std::clamp(double(svd.solve(rhs)[0]), lo, hi)) : Real(sp / sw);
   }
   return out;
 }
