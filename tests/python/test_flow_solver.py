@@ -56,14 +56,17 @@ def test_dam_break_surge_front(tmp_path):
 
 
 def test_lobovsky_2d_coarse_impact(tmp_path):
-    # Delta = 10 mm (1800 points, 5 s). Measured: peak 7.0 kPa (experiment 9.0 kPa), impulse 454
-    # Pa s (647), oscillation index 2.0 (1.4). With the thesis's lambda_B = 1
-    # the signal flips sign every step after impact (index 13).
+    # Delta = 10 mm (1800 points, 4 s). Measured: impact 0.434 s (experiment 0.428), peak 7.0 kPa
+    # (9.0), impulse 496 Pa s (647); fast content after impact (rms off a 2 ms running mean) 310 Pa,
+    # oscillation index 7.3. Eight runs with 1e-4 m/s initial velocity noise: 173-451 Pa, index
+    # 4-7 (the flow is chaotic at impact, so single-run figures scatter). The thesis's lambda_B = 1
+    # flips the signal every step: 728 Pa, index 12; the bounds below catch that.
     rec = cases.lobovsky(tmp_path, 2, spacing=0.01, until=0.6)
     assert abs(rec["sensor1_t_impact_s"] - rec["sensor1_t_impact_experiment_s"]) < 0.02
     assert 0.5 < rec["sensor1_peak_Pa"] / rec["sensor1_peak_experiment_Pa"] < 2.0
     assert 0.6 < rec["sensor1_impulse_Pa_s"] / rec["sensor1_impulse_experiment_Pa_s"] < 1.2
-    assert rec["sensor1_oscillation_index"] < 3.0
+    assert rec["sensor1_noise_Pa"] < 0.06 * rec["sensor1_peak_experiment_Pa"]
+    assert rec["sensor1_oscillation_index"] < 10.0
     assert (tmp_path / "lobovsky_2d_sensor1.png").exists()
 
 

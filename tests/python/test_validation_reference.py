@@ -252,3 +252,13 @@ def test_charts_write_png(tmp_path):
     t = np.linspace(0, 1, 100)
     assert _is_png(compare.plot_time_series([("sim", t, np.sin(t))], tmp_path / "ts.png", "eta [m]",
                                             reference=("exp", t[::10], np.sin(t[::10]))))
+
+
+def test_signal_noise_sees_amplitude_not_smooth_trends():
+    t = np.linspace(0.0, 1.0, 2001)
+    hump = np.sin(np.pi * t) * 1000.0
+    assert compare.signal_noise(t, hump, (0.1, 0.9), smoothing=0.01, sample=1e-3) < 1.0
+    # a step-to-step flip of amplitude 50 on the hump: rms about 50
+    flip = hump + 50.0 * (-1.0) ** np.arange(t.size)
+    assert compare.signal_noise(t, flip, (0.1, 0.9), smoothing=0.01, sample=5e-4) == pytest.approx(50.0, rel=0.05)
+    assert math.isnan(compare.signal_noise(t, hump, (0.1, 0.11), smoothing=0.01, sample=1e-3))

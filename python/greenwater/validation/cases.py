@@ -182,6 +182,10 @@ def lobovsky_resolutions(out: Path, dimensions: int, spacings, until: float = 0.
             rec[f"sensor{sensor}_impulse_Pa_s"] = sim_stats["impulse"]
             rec[f"sensor{sensor}_impulse_experiment_Pa_s"] = exp_stats["impulse"]
             rec[f"sensor{sensor}_oscillation_index"] = compare.oscillation_index(t, p[f"p{k}"], window)
+            # fast content after the impact (rms off a 2 ms running mean), simulation and experiment
+            after = (0.43, min(until, 0.5))
+            rec[f"sensor{sensor}_noise_Pa"] = compare.signal_noise(t, p[f"p{k}"], after)
+            rec[f"sensor{sensor}_noise_experiment_Pa"] = compare.signal_noise(te, pe, after)
             series[sensor].append((f"greenwater {dimensions}D Δ = {1000 * spacing:g} mm", t, p[f"p{k}"]))
         rec["stopped"] = stopped
         rec["time_reached_s"] = sim.time

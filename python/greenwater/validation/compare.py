@@ -22,6 +22,7 @@ __all__ = [
     "pressure_peak_and_impulse",
     "first_crossing",
     "oscillation_index",
+    "signal_noise",
     "profile_error",
     "plot_surge_front",
     "plot_lobovsky_pressure",
@@ -205,6 +206,30 @@ def oscillation_index(t, p, t_window=None) -> float:
     if span == 0.0:
         return math.nan
     return float(np.sum(np.abs(np.diff(pw))) / (2.0 * span))
+
+
+def signal_noise(t, p, t_window=None, smoothing=2e-3, sample=1e-4) -> float:
+    """Fast content of a pressure signal over ``t_window``: the rms of p minus its running mean
+    over ``smoothing`` seconds, p resampled (linearly) every ``sample`` seconds first so that
+    signals with different (or adaptive) steps compare.
+
+    A signal that is smooth on the scale of ``smoothing`` gives (nearly) 0: the Lobovsky
+    experiment's sensor-1 record gives 6 Pa over 0.43-0.50 s against a 9 kPa peak; a
+    step-to-step flip of amplitude a gives about a. Unlike the oscillation index it does not
+    grow with the number of wiggles, only with their amplitude.
+
+    Returns:
+        the rms, in the units of p; NaN when the window holds less than three smoothing lengths.
+    """
+    ts, ps = _as_series(t, p, "pressure signal")
+    tw, _ = _window(ts, ps, t_window)
+    k = max(1, int(round(smoothing / sample)))
+    grid = np.arange(tw[0], tw[-1], sample)
+    if grid.size < 3 * k:
+        return math.nan
+    q = np.interp(grid, ts, ps)
+    mean = np.convolve(q, np.ones(k) / k, mode="same")
+    return float(np.sqrt(np.mean((q - mean)[k:-k] ** 2)))
 
 
 def profile_error(x_sim, v_sim, x_ref, v_ref) -> dict:

@@ -62,7 +62,12 @@ struct SolverSettings {
   // ---- boundary points (§3.4.2) ----
   double projection_distance = 1.0;     // fluid points closer than this (x Delta) to a wall are projected
   double merge_distance = 0.3;          // boundary points closer than this (x Delta) to an earlier one are dropped
-  double wall_clearance = 0.4;          // fluid points are kept this far (x Delta) on the fluid side of walls
+  // fluid points are kept this far (x Delta) on the fluid side of walls: just inside the first
+  // layer of the flood fill (0.5 Delta) and outside its touching band (1.01 x, boundary_points.cpp),
+  // so a layer resting there keeps its velocity. Measured: 0.4 let points press into the wall
+  // (Lobovsky 2D, 5 mm, 5 runs: median impact noise 619 Pa; 251 Pa at 0.48); 0.499 made the resting
+  // layer 'touching' and stalled the cavity (20^2 rms 0.75 against 0.11) (docs/architecture.md)
+  double wall_clearance = 0.48;
 
   // ---- position-based volume conservation (§3.8.3) ----
   int pbd_iterations = 7;
