@@ -55,6 +55,10 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   need(bc_.normal.size(), "boundary normal", true);
   need(bc_.parent.size(), "boundary parent", true);
   need(bc_.alpha.size(), "Robin alpha", true);
+  need(bc_.pull.size(), "surface pull", true);
+  need(bc_.pull_value.size(), "surface pull value", true);
+  if (bc_.pull.size() != bc_.pull_value.size())
+    throw std::invalid_argument("surface pull and its values must be given together");
   need(coefficients.beta.size(), "beta", true);
   need(coefficients.beta_gradient.size(), "beta gradient", true);
   need(coefficients.reaction.size(), "reaction", true);
@@ -64,10 +68,16 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   if (bc_.normal.empty()) bc_.normal.assign(n, Vec<Dim, Real>::Zero());
   if (bc_.parent.empty()) bc_.parent.assign(n, -1);
   if (bc_.alpha.empty()) bc_.alpha.assign(n, Real(0));
+  if (bc_.pull.empty()) {
+    bc_.pull.assign(n, Real(0));
+    bc_.pull_value.assign(n, Real(0));
+  }
   const auto& x = ops_.positions();
   for (Index i = 0; i < n_; ++i) {
     const auto k = bc_.kind[i];
     if (static_cast<int>(k) > 3) throw std::invalid_argument("point " + std::to_string(i) + ": unknown boundary kind");
+    if (!(bc_.pull[i] >= Real(0) && bc_.pull[i] < Real(1)))
+      throw std::invalid_argument("point " + std::to_string(i) + ": the surface pull must lie in [0, 1) (1 is a Dirichlet row)");
     if (k == BoundaryCondition::neumann || k == BoundaryCondition::robin) {
       const Index p = bc_.parent[i];
       if (p < 0 || p >= n_ || p == i || bc_.kind[p] != BoundaryCondition::interior)
@@ -212,9 +222,10 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
       double total = 0;
       interior_coefficients(i, total);
       if (total > 0.0) {
-        scale_[i] = Real(1.0 / total);
-        shift[i] = Real(-(double(reaction_[i]) / total + eps));
-        diag_[i] = Real(-1.0 + double(shift[i]));  // the normalised off-diagonal sum is 1
+        const double keep = 1.0 - double(bc_.pull[i]);  // 1 - w of a blended row
+        scale_[i] = Real(keep / total);
+        shift[i] = Real(-(keep * double(reaction_[i]) / total + eps + double(bc_.pull[i])));
+        diag_[i] = Real(-keep + double(shift[i]));  // the normalised off-diagonal sum is 1 - w
       } else {  // isolated or degenerate: the row pins u_i = 0 (counted in degenerate_rows)
         scale_[i] = Real(0);
         shift[i] = Real(-1);
@@ -479,6 +490,7 @@ void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) co
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {
       b[i] = scale_[i] * values[i];
+      if (scale_[i] != Real(0)) b[i] -= bc_.pull[i] * bc_.pull_value[i];  // the blended row's w g_i
     } else if (k == BoundaryCondition::dirichlet) {
       b[i] = -values[i];
     } else {
@@ -487,7 +499,8 @@ void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) co
       if (options_.neumann == NeumannForm::linear_extrapolation) {
         b[i] = Real(-0.5 * d * double(values[i]));
       } else {  // (3.59): -d (q - lambda_L r_w lap_p), r_w = d / 2, lap_p = f_p / beta_p
-        const double lap_p = double(values[p]) / double(beta_[p]);
+        // a blended parent keeps its interior equation with weight 1 - w
+        const double lap_p = double(values[p]) / double(beta_[p]) * (1.0 - double(bc_.pull[p]));
         b[i] = Real(-d * double(values[i]) + lambda * 0.5 * d * d * lap_p);
       }
     }
@@ -517,7 +530,7 @@ std::vector<Index> PoissonOperator<Dim, Real>::unconstrained_clumps() const {
   for (Index i = 0; i < n_; ++i) {
     const auto k = bc_.kind[i];
     const bool pinned = k == BoundaryCondition::dirichlet || (k == BoundaryCondition::robin && bc_.alpha[i] != Real(0)) ||
-                        (k == BoundaryCondition::interior && (reaction_[i] != Real(0) || scale_[i] == Real(0)));
+                        (k == BoundaryCondition::interior && (reaction_[i] != Real(0) || bc_.pull[i] != Real(0) || scale_[i] == Real(0)));
     if (pinned) constrained[find(i)] = 1;
   }
   std::vector<Index> reps;

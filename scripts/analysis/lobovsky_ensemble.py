@@ -53,7 +53,9 @@ def run_once(spacing: float, variant: dict, seed: int) -> dict | None:
         simulation.solver_settings = base
     t, p = np.asarray(sim.probes["time"]), np.asarray(sim.probes["p0"])
     stats = compare.pressure_peak_and_impulse(t, p, (0.35, 0.6))
-    return {"noise": compare.signal_noise(t, p, (0.43, 0.5)), "index": compare.oscillation_index(t, p, (0.35, 0.6)),
+    p2 = np.asarray(sim.probes["p1"])
+    return {"noise": compare.signal_noise(t, p, (0.43, 0.5)), "late": compare.signal_noise(t, p, (0.5, 0.6)),
+            "late2": compare.signal_noise(t, p2, (0.5, 0.6)), "index": compare.oscillation_index(t, p, (0.35, 0.6)),
             "impulse": stats["impulse"], "peak": stats["peak"], "steps": sim.steps, "wall": time.perf_counter() - t0}
 
 
@@ -72,7 +74,9 @@ def main(argv=None) -> None:
             continue
         col = {k: np.array([r[k] for r in runs]) for k in runs[0]}
         print(f"{name}: {len(runs)}/{a.runs} ran; noise {np.median(col['noise']):.0f} Pa "
-              f"({col['noise'].min():.0f}-{col['noise'].max():.0f}), index {np.median(col['index']):.1f}, "
+              f"({col['noise'].min():.0f}-{col['noise'].max():.0f}), after the impact (0.5-0.6 s) "
+              f"{np.median(col['late']):.0f} ({col['late'].min():.0f}-{col['late'].max():.0f}), sensor 2 "
+              f"{np.median(col['late2']):.0f}, index {np.median(col['index']):.1f}, "
               f"impulse {np.median(col['impulse']):.0f} Pa s, peak {np.median(col['peak']):.0f} Pa, "
               f"steps {np.median(col['steps']):.0f}, {np.median(col['wall']):.0f} s a run", flush=True)
 

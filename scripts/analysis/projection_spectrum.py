@@ -78,8 +78,24 @@ def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jit
     interior = np.where(kind[:nf] == 0)[0]
     E = np.zeros((n, len(interior)))
     E[interior, np.arange(len(interior))] = 1
-    K = D[interior] @ G @ np.linalg.solve(A, R @ E)
-    return K, xf[interior]
+    # the tangential divergence tr((I - n n) grad u) per wall within one spacing (--tangential)
+    Gs = [np.zeros((nf, nf)), np.zeros((nf, nf))]
+    for j in range(nf):
+        gj = ops.gradient(eye[j], "spiked")[:nf]
+        Gs[0][:, j], Gs[1][:, j] = gj[:, 0], gj[:, 1]
+    Dt = D[:nf].copy()
+    for i in range(nf):
+        for ax, c, nw in walls:
+            if abs(xf[i, ax] - c) < d:
+                nv = np.asarray(nw)
+                for a in range(2):
+                    for b in range(2):
+                        Dt[i, a::2] -= nv[a] * nv[b] * Gs[b][i]
+    # K acts on the source; S G L^-1 with S the source operator: D, or Dt in the wall band
+    solve = G @ np.linalg.solve(A, R @ E)
+    K = D[interior] @ solve
+    Kt = Dt[interior] @ solve
+    return K, xf[interior], Kt
 
 
 def main(argv=None) -> int:
@@ -91,8 +107,12 @@ def main(argv=None) -> int:
     p.add_argument("--wall-layers", type=float, default=0.0,
                    help="no damping source within this many spacings of a wall (the solver's divergence_damping.wall_layers)")
     p.add_argument("--jitter", type=float, default=0.0, help="random displacement of the lattice, units of spacing")
+    p.add_argument("--tangential", action="store_true",
+                   help="within one spacing of a wall the source is the tangential divergence tr((I - n n) grad u)")
     a = p.parse_args(argv)
-    K, x = build(a.m, a.free_surface, a.lambda_l, a.variant, a.jitter)
+    K, x, Kt = build(a.m, a.free_surface, a.lambda_l, a.variant, a.jitter)
+    if a.tangential:
+        K = Kt
     if a.wall_layers > 0:  # K acts on the source: columns of masked points vanish
         dist = np.minimum.reduce([x[:, 0], 1 - x[:, 0], x[:, 1]] + ([] if a.free_surface else [1 - x[:, 1]]))
         K = K * (dist >= a.wall_layers / a.m)[None, :]

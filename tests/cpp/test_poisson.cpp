@@ -73,6 +73,9 @@ TEST(Poisson, MatrixFreeAndStoredRowsEqualAssembledRows) {
   for (auto form : {NeumannForm::taylor, NeumannForm::linear_extrapolation}) {
     SquareProblem p = square(20, 0.6, BoundaryCondition::robin);
     p.bc.alpha.assign(p.x.size(), 0.7);
+    p.bc.pull.assign(p.x.size(), 0.0);
+    p.bc.pull_value.assign(p.x.size(), 0.0);
+    for (std::size_t i = 0; i < p.x.size(); i += 7) p.bc.pull[i] = 0.2 * double(i % 5);  // soft-surface rows
     auto ops = make_operators<2, double>(p.x, 2.7 / 19, Weighting::wendland_c2);
     PoissonCoefficients<2, double> coef;
     for (const auto& pt : p.x) coef.beta.push_back(2.0 + std::sin(pt[0] * pt[1]));
@@ -165,6 +168,65 @@ TEST(Poisson, QuadraticSolutionsAreExactOnRegularGrids) {
       }
     }
   }
+}
+
+TEST(Poisson, SurfacePullBlendsTheInteriorRowWithItsDirichletValue) {
+  // Rows pulled towards the exact solution keep it exact, whatever the weight (signs of row and
+  // right-hand side); a weight near 1 makes the row Dirichlet; a pull alone fixes the level of an
+  // otherwise all-Neumann system.
+  SquareProblem p = square(16, 0.0, BoundaryCondition::neumann);
+  auto ops = make_operators<2, double>(p.x, 1.5 / 15, Weighting::wendland_c2);
+  PoissonOptions opt;
+  opt.diagonal_shift = 0.0;
+  std::vector<double> exact(p.x.size()), values(p.x.size());
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    exact[i] = p.x[i][0] * p.x[i][0] + 0.5 * p.x[i][1];
+    values[i] = p.bc.kind[i] == BoundaryCondition::interior ? 2.0 : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i] : 0.0;
+  }
+  PoissonBoundary<2, double> bc = p.bc;
+  bc.pull.assign(p.x.size(), 0.0);
+  bc.pull_value = exact;
+  int pulled = 0;
+  for (std::size_t i = 0; i < p.x.size(); ++i)
+    if (bc.kind[i] == BoundaryCondition::interior && i % 3 == 0 && i % 16 != 1)  // not the Neumann parents: their
+      bc.pull[i] = 1.0 - std::pow(10.0, -double(pulled++ % 7));  // Taylor term fades with 1 - w (poisson.hpp)
+  ASSERT_GT(pulled, 40);
+  {
+    const PoissonOperator<2, double> a(*ops, bc, {}, opt);
+    std::vector<double> u(p.x.size(), 0.0);
+    ASSERT_TRUE(solve(a, u, values).converged());
+    EXPECT_LT(relative_error(u, exact), 1e-9);
+  }
+  // a Dirichlet-like pull: the point takes its pull value, here off the exact solution by 1
+  const std::size_t c = 8 * 16 + 8;
+  ASSERT_EQ(bc.kind[c], BoundaryCondition::interior);
+  bc.pull[c] = 1.0 - 1e-12;
+  bc.pull_value[c] = exact[c] + 1.0;
+  {
+    const PoissonOperator<2, double> a(*ops, bc, {}, opt);
+    std::vector<double> u(p.x.size(), 0.0);
+    ASSERT_TRUE(solve(a, u, values).converged());
+    EXPECT_NEAR(u[c], exact[c] + 1.0, 1e-6);
+    EXPECT_GT(std::abs(u[c + 1] - exact[c + 1]), 1e-3);  // and its neighbours feel it
+  }
+  // the level of an all-Neumann problem is fixed by a pull alone
+  PoissonBoundary<2, double> confined = p.bc;
+  for (auto& k : confined.kind)
+    if (k == BoundaryCondition::dirichlet) k = BoundaryCondition::interior;
+  using Operator = PoissonOperator<2, double>;
+  EXPECT_EQ(Operator(*ops, confined, {}, opt).unconstrained_clumps().size(), 1u);
+  confined.pull.assign(p.x.size(), 0.0);
+  confined.pull_value.assign(p.x.size(), 0.0);
+  confined.pull[c] = 0.5;
+  EXPECT_TRUE(Operator(*ops, confined, {}, opt).unconstrained_clumps().empty());
+  // bad data: a pull outside [0, 1), or values without pulls
+  PoissonBoundary<2, double> bad = bc;
+  bad.pull[c] = -0.1;
+  EXPECT_THROW(Operator(*ops, bad, {}, opt), std::invalid_argument);
+  bad.pull[c] = 1.0;
+  EXPECT_THROW(Operator(*ops, bad, {}, opt), std::invalid_argument);
+  bad.pull.clear();
+  EXPECT_THROW(Operator(*ops, bad, {}, opt), std::invalid_argument);
 }
 
 TEST(Poisson, FiniteDifferenceNeumannIsOnlyFirstOrder) {

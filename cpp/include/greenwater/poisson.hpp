@@ -74,6 +74,14 @@ struct PoissonBoundary {
   std::vector<Vec<Dim, Real>> normal;   // outward unit normals (boundary points)
   std::vector<Index> parent;            // interior parent of Neumann / Robin points, else -1
   std::vector<Real> alpha;              // Robin coefficient (empty: none)
+  // Interior rows blended with a Dirichlet row (a point partly on the free surface, the soft free
+  // surface of free_surface.cpp): with w = pull_i in [0, 1) the normalised row R_i(p) = f_i / S_i
+  // becomes (1 - w) [R_i(p) - f_i / S_i] + w [pull_value_i - p_i] = 0 (its diagonal stays -1, so
+  // the relative residual keeps its meaning); w = 0 is the interior row, w -> 1 the Dirichlet row
+  // p_i = pull_value_i. A Taylor Neumann row (3.59) whose parent is blended takes (1 - w) f_p as
+  // the parent's Laplacian, fading with the parent's own equation. Empty: none.
+  std::vector<Real> pull;
+  std::vector<Real> pull_value;
 };
 
 template <int Dim, class Real>

@@ -260,7 +260,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     const VecT* u = cloud_.velocity.data();
     const Real* dv = div.data();
     Real* val = values.data();
-    const std::uint8_t* fs = free_surface_.data();
+    const Real* sw = surface_weight_.data();
     const Real lc = Real(st.lambda_c), cmin = Real(st.c_min), d = delta_;
     const Real cap = Real(1) / dt;
     // No damping source within wall_damping_layers Delta of a wall: there the step's map of the
@@ -271,16 +271,28 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     const Real wall_band2 = Real(st.wall_damping_layers * st.wall_damping_layers) * d * d;
     const VecT* xp = cloud_.position.data();
     const Index nfl = nf;
+    // wall_damping_ramp > 0: the source fades in over that many Delta beyond the band instead of
+    // switching on at its edge (points leaving a wall then feel no jump in their row)
+    const Real ramp = Real(st.wall_damping_ramp) * d, band = std::sqrt(wall_band2);
+    const Real reach2 = (band + ramp) * (band + ramp);
     parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      if (fs[i]) return;
-      if (wall_band2 > 0)
+      if (sw[i] >= Real(1)) return;  // a Dirichlet row
+      Real fade = 1;
+      if (wall_band2 > 0) {
+        Real nearest2 = reach2;
         for (Index k = off[i]; k < off[i + 1]; ++k)
-          if (idx[k] >= nfl && (xp[idx[k]] - xp[i]).squaredNorm() < wall_band2) return;
+          if (idx[k] >= nfl) nearest2 = std::min(nearest2, (xp[idx[k]] - xp[i]).squaredNorm());
+        if (nearest2 < wall_band2) return;
+        if (ramp > 0 && nearest2 < reach2) {
+          const Real t = (std::sqrt(nearest2) - band) / ramp;
+          fade = t * t * (Real(3) - Real(2) * t);
+        }
+      }
       Real cmax = 0;  // c_max,i of (3.70): the largest relative speed in the neighbourhood
       for (Index k = off[i]; k < off[i + 1]; ++k) cmax = std::max(cmax, (u[i] - u[idx[k]]).norm());
       // (3.70), capped at 1/dt, the full BDF1 correction (3.68) beyond which the damping overshoots
       const Real lambda_f = std::min(std::max(lc * cmax / d, cmin / d), cap);
-      val[i] = rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
+      val[i] = fade * rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
     });
   }
   // Optional density-error source (as in density-invariant ISPH): lap p += rho kappa (1 - rho_i /
@@ -300,17 +312,28 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     }
   }
   const Real offset = Real(st.free_surface_offset) * delta_;
-  for (Index i = 0; i < nf; ++i)
-    if (free_surface_[i]) {  // (3.53), p = p_air = 0 at the surface, offset beyond the point
+  for (Index i = 0; i < nf; ++i) {
+    const Real w = surface_weight_[i];
+    if (!(w > Real(0))) continue;
+    const Real load = -free_surface_normal_[i].dot(gravity_);
+    const Real dirichlet = rho * offset * std::max(Real(0), load);
+    if (w >= Real(1)) {  // (3.53), p = p_air = 0 at the surface, offset beyond the point
       bc.kind[i] = BoundaryCondition::dirichlet;
-      const Real load = -free_surface_normal_[i].dot(gravity_);
-      values[i] = rho * offset * std::max(Real(0), load);
+      values[i] = dirichlet;
+    } else {  // partly on the surface (free_surface_blend): pulled towards (3.53) with weight w
+      if (bc.pull.empty()) {
+        bc.pull.assign(static_cast<std::size_t>(n), Real(0));
+        bc.pull_value.assign(static_cast<std::size_t>(n), Real(0));
+      }
+      bc.pull[i] = w;
+      bc.pull_value[i] = dirichlet;
     }
+  }
   const Real lb = Real(st.lambda_b), lv = Real(st.lambda_b_velocity);
   for (Index b = nf; b < n; ++b) {
     const Index p = cloud_.parent[b];
     const VecT nrm = cloud_.normal[b];
-    if (free_surface_[p]) {  // the wall under a free-surface point: at its parent's pressure
+    if (bc.kind[p] == BoundaryCondition::dirichlet) {  // the wall under a free-surface point: at its parent's pressure
       bc.kind[b] = BoundaryCondition::dirichlet;
       values[b] = values[p];
       continue;
@@ -375,7 +398,11 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
         bc.normal[q] = VecT::Zero();
         bc.parent[q] = -1;
         values[q] = 0;
-        if (q < nf) free_surface_[q] = 1;
+        if (!bc.pull.empty()) bc.pull[q] = 0;
+        if (q < nf) {
+          free_surface_[q] = 1;
+          surface_weight_[q] = Real(1);
+        }
         for (Index b = nf; b < n; ++b)
           if (bc.parent[b] == q) {
             bc.kind[b] = BoundaryCondition::dirichlet;

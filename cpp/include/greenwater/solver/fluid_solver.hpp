@@ -110,6 +110,7 @@ class FluidSolver {
   Index n_fluid_ = 0;
   std::vector<VecT> velocity_previous_;  // u_{n-1} of the fluid points
   std::vector<std::uint8_t> free_surface_;
+  std::vector<Real> surface_weight_;  // w of the soft free surface (solver_settings.hpp): 1 Dirichlet, 0 interior
   std::vector<VecT> free_surface_normal_;  // n_i = -B_i o_i / |B_i o_i| of free-surface points
   double time_ = 0, dt_previous_ = 0;
   Index steps_ = 0, removed_total_ = 0;

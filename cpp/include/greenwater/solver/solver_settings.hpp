@@ -56,11 +56,19 @@ struct SolverSettings {
   double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
+  double wall_damping_ramp = 0.0;    // and the source fades in over this many Delta beyond that (0: a sharp edge)
 
   // ---- free surface (§3.5) ----
   bool detect_free_surface = true;      // false: a confined flow (all-Neumann pressure equation, §5.2)
   double free_surface_threshold = 0.5;  // lambda_FS of (3.47)
   double scan_radius = 0.8;             // R / Delta of the scan sphere (§3.5.2)
+  // Soft free surface: half-width b of the ramps that replace the two sharp tests of §3.5, as a
+  // fraction of their thresholds: the volume test ramps over V / V_d in [lambda_FS (1 - b),
+  // lambda_FS (1 + b)], the scan sphere over its nearest point's distance in [R (1 - b), R (1 + b)].
+  // Their product w is the surface weight: w = 1 a Dirichlet row, 0 < w < 1 an interior row pulled
+  // towards the Dirichlet value (PoissonBoundary::pull), w = 0 the interior row. The flag (output
+  // kind, the PBD) is w >= 1/2. 0: the sharp tests (a point's row jumps when it changes kind).
+  double free_surface_blend = 0.0;
   // Where p = p_air holds, in units of Delta beyond the free-surface points along their normal:
   // each point stands for a cell, so the surface lies Delta/2 beyond the outermost points; the
   // Dirichlet value is the hydrostatic extrapolation p_i = rho s Delta max(0, n.(a_i - f)) (0: p_i = 0).
