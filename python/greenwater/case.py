@@ -62,9 +62,6 @@ free_surface.detect                false for a confined flow without free surfac
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
 free_surface.scan_radius           scan-sphere radius R / spacing (section 3.5.2), 0 < x < 1 [0.8]
-free_surface.blend                 soft free surface, 0 <= x < 1 [0]: both tests ramp over +-x of
-                                   their thresholds; points in between get a pressure row pulled
-                                   towards the surface value instead of switching kind (free_surface.cpp)
 divergence_damping.lambda_c        eq. (3.70), >= 0 [1.0]
 divergence_damping.c_min           eq. (3.70), m/s, >= 0 [0.3]
 divergence_damping.lambda_b        eq. (3.75), >= 0 [0.25]; the wall-normal acceleration error is
@@ -133,7 +130,7 @@ CASE_DEFAULTS = {
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
-    "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8, "blend": 0.0},
+    "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
     "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
@@ -402,7 +399,6 @@ class _Validator:
             "detect": lambda p, x: self.boolean(p, x),
             "threshold": lambda p, x: self.number(p, x, gt=0, lt=1),
             "scan_radius": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
-            "blend": lambda p, x: self.number(p, x, ge=0, lt=1),
         })
         case["divergence_damping"], _ = self.section("divergence_damping", raw.get("divergence_damping", {}), {
             "lambda_c": lambda p, x: self.number(p, x, ge=0),

@@ -48,7 +48,6 @@ def solver_settings(case: dict) -> dict:
         density_source=case["divergence_damping"]["density_source"],
         lambda_b_velocity=case["divergence_damping"]["lambda_v"],
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
-        free_surface_blend=case["free_surface"]["blend"],
         pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_take_back=pbd["take_back"],
         pbd_two_sided=pbd["two_sided"],
     )

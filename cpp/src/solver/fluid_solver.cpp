@@ -77,6 +77,8 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   require(st.position_order >= 1 && st.position_order <= 3, "integration.position must be 1, 2 or 3");
   require(!st.fixed_time_step || st.time_step > 0, "integration.time_step.fixed must be positive");
   require(st.pbd_radius > 1.0, "reordering.radius must exceed 1 (in units of spacing)");
+  require(st.free_surface_blend >= 0 && st.free_surface_blend < 1, "free_surface_blend must lie in [0, 1)");
+  require(st.wall_damping_ramp >= 0, "wall_damping_ramp must not be negative");
   require(st.preconditioner == "auto" || st.preconditioner == "jacobi" || st.preconditioner == "amg" ||
               st.preconditioner == "none",
           "pressure_solver.preconditioner must be \"auto\", \"jacobi\", \"amg\" or \"none\"");

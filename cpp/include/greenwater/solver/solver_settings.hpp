@@ -56,7 +56,10 @@ struct SolverSettings {
   double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
-  double wall_damping_ramp = 0.0;    // and the source fades in over this many Delta beyond that (0: a sharp edge)
+  // and the source fades in over this many Delta beyond that (0: a sharp edge). Measured (Lobovsky
+  // 2D, 5 mm, 5 runs): 0.5 / 1 give impact noise 175 / 151 Pa (213 at 0) but impulse 594 / 533 Pa s
+  // (628 at 0, experiment 647): the noise falls with the impact itself
+  double wall_damping_ramp = 0.0;
 
   // ---- free surface (§3.5) ----
   bool detect_free_surface = true;      // false: a confined flow (all-Neumann pressure equation, §5.2)
@@ -68,6 +71,10 @@ struct SolverSettings {
   // Their product w is the surface weight: w = 1 a Dirichlet row, 0 < w < 1 an interior row pulled
   // towards the Dirichlet value (PoissonBoundary::pull), w = 0 the interior row. The flag (output
   // kind, the PBD) is w >= 1/2. 0: the sharp tests (a point's row jumps when it changes kind).
+  // Measured (docs/architecture.md, session 7): at b = 0.5 the Lobovsky 2D post-impact noise falls
+  // from 50 to 37 Pa, the impact noise does not (218 against 213 Pa); the 3D still tank breaks (its
+  // lattice's surface layer, V / V_d = 0.26, lies inside the ramp: 2.4 % pressure error) and the 2D
+  // dam break at a/Delta = 80 costs 3x. Hence off, and a solver setting, not a case field.
   double free_surface_blend = 0.0;
   // Where p = p_air holds, in units of Delta beyond the free-surface points along their normal:
   // each point stands for a cell, so the surface lies Delta/2 beyond the outermost points; the
