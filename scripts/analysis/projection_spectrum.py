@@ -8,12 +8,14 @@ at a rate proportional to lambda_F. This script builds the three operators on a 
 m x m points in the unit box (boundary points projected from the first layer, one per wall in the
 corners, as the solver does), and prints K's extreme eigenvalues and where the lowest mode lives.
 
-    python scripts/analysis/projection_spectrum.py [m] [--free-surface] [--lambda-l X]
+    python scripts/analysis/projection_spectrum.py [m] [--free-surface] [--lambda-l X] [--tangential]
 
 Measured 2026-12-13 (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
 (along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but
 that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge. With no
 source in the first layer (--wall-layers 1) the minimum is -0.005 (-0.011 with --jitter 0.15).
+Session 7 (--tangential): a source from the tangential divergence tr((I - n n) grad u) within one
+spacing of a wall gives -0.007 as well; in the Lobovsky flow it blew up all the same.
 """
 from __future__ import annotations
 
@@ -24,7 +26,8 @@ import numpy as np
 from greenwater import _core
 
 
-def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jitter: float = 0.0):
+def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jitter: float = 0.0,
+          tangential: bool = False):
     d = 1.0 / m
     h = 2.4 * d
     g = (np.arange(m) + 0.5) * d
@@ -93,9 +96,7 @@ def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jit
                         Dt[i, a::2] -= nv[a] * nv[b] * Gs[b][i]
     # K acts on the source; S G L^-1 with S the source operator: D, or Dt in the wall band
     solve = G @ np.linalg.solve(A, R @ E)
-    K = D[interior] @ solve
-    Kt = Dt[interior] @ solve
-    return K, xf[interior], Kt
+    return (Dt if tangential else D[:nf])[interior] @ solve, xf[interior]
 
 
 def main(argv=None) -> int:
@@ -110,9 +111,7 @@ def main(argv=None) -> int:
     p.add_argument("--tangential", action="store_true",
                    help="within one spacing of a wall the source is the tangential divergence tr((I - n n) grad u)")
     a = p.parse_args(argv)
-    K, x, Kt = build(a.m, a.free_surface, a.lambda_l, a.variant, a.jitter)
-    if a.tangential:
-        K = Kt
+    K, x = build(a.m, a.free_surface, a.lambda_l, a.variant, a.jitter, a.tangential)
     if a.wall_layers > 0:  # K acts on the source: columns of masked points vanish
         dist = np.minimum.reduce([x[:, 0], 1 - x[:, 0], x[:, 1]] + ([] if a.free_surface else [1 - x[:, 1]]))
         K = K * (dist >= a.wall_layers / a.m)[None, :]
