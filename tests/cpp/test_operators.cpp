@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "greenwater/operators.hpp"
+#include "greenwater/parallel.hpp"
 #include "greenwater/small_tensor.hpp"
 #include "test_support.hpp"
 
@@ -105,6 +106,35 @@ TYPED_TEST(OperatorsTest, EveryLaplacianExactForQuadraticsOnRegularGrids) {
         ASSERT_NEAR(out[i], exact, tol * exact) << laplacian_name(variant) << " h=" << hr << " point " << i;
       }
       EXPECT_GT(checked, 20);
+    }
+  }
+}
+
+TYPED_TEST(OperatorsTest, VectorSumLaplacianEqualsTheSumLaplacianOfEachComponent) {
+  // The flow solver's viscous term takes all components in one pass (SumVectorLaplacianKernel):
+  // the same values and flags as (3.36) per component, on a scattered cloud with its edges.
+  constexpr int D = TypeParam::dim;
+  using R = typename TypeParam::Real;
+  const auto x = cloud<D, R>(0.8);
+  const R h = R(2.4 / (D == 2 ? 24 : 12));
+  auto ops = make_operators<D, R>(x, h, Weighting::spiked);
+  const Index n = ops->size();
+  std::vector<Vec<D, R>> u(n), fused(n);
+  for (Index i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) u[i][a] = R(std::sin(3.0 * x[i][0] + a) * std::cos(2.0 * x[i][D - 1] - a));
+  std::vector<std::uint8_t> qf(n), q(n);
+  const LaplacianWeighting lw = default_weighting(LaplacianVariant::sum);
+  parallel_for(backend::OpenMP{}, n,
+               SumVectorLaplacianKernel<D, R, weighting::Spiked>{ops->positions().data(), view(ops->neighbours()),
+                                                                 R(1) / ops->radius(), u.data(), fused.data(), qf.data()});
+  ASSERT_EQ(lw.laplacian, Weighting::spiked);
+  std::vector<R> component(n), lap(n);
+  for (int a = 0; a < D; ++a) {
+    for (Index i = 0; i < n; ++i) component[i] = u[i][a];
+    ops->laplacian(LaplacianVariant::sum, lw, {component.data(), n, 1}, {lap.data(), n, 1}, q.data());
+    for (Index i = 0; i < n; ++i) {
+      ASSERT_EQ(qf[i], q[i]) << i;
+      ASSERT_NEAR(fused[i][a], lap[i], (sizeof(R) == 4 ? 1e-3 : 1e-9) * (1 + std::abs(lap[i]))) << "point " << i << " component " << a;
     }
   }
 }

@@ -224,12 +224,14 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   std::vector<VecT> lap_u(static_cast<std::size_t>(n), VecT::Zero());
   std::vector<Real> div(static_cast<std::size_t>(n), Real(0));
   std::vector<VecT> grad_div(static_cast<std::size_t>(n), VecT::Zero());
-  Real* ud = reinterpret_cast<Real*>(cloud_.velocity.data());
-  Real* ld = reinterpret_cast<Real*>(lap_u.data());
   std::vector<std::uint8_t> lq(static_cast<std::size_t>(n));
-  for (int a = 0; a < Dim; ++a)
-    ops->laplacian(LaplacianVariant::sum, lw, StridedSpan<const Real>{ud + a, n, Dim}, StridedSpan<Real>{ld + a, n, Dim},
-                   lq.data());  // (3.36) per component
+  visit_weighting(lw.laplacian, [&](auto k) {  // (3.36), all components in one pass
+    using K = decltype(k);
+    parallel_for(backend::OpenMP{}, n,
+                 SumVectorLaplacianKernel<Dim, Real, K>{ops->positions().data(), view(ops->neighbours()),
+                                                        Real(1) / ops->radius(), cloud_.velocity.data(), lap_u.data(),
+                                                        lq.data()});
+  });
   // Where the Laplacian's normalising sum is degenerate, (3.36) is undefined: no viscous force on
   // such a point; where it is nearly so (all neighbours on one side, a jet tip) (3.36) is unbounded:
   // |lap u| is capped at 4 d c_max / Delta^2 (c_max the largest relative speed to a neighbour),

@@ -98,6 +98,50 @@ struct SumLaplacianKernel {
   }
 };
 
+/// The sum version (3.36) of every component of a vector field in one neighbour pass: the
+/// moments, B_i o_i and the radial sums are shared, only sum_j psi_ij u_ij and its first moment
+/// are per component (the viscous term of (3.77) needs all d components). Same flags and the
+/// same values as SumLaplacianKernel on each component.
+template <int Dim, class Real, class K>
+struct SumVectorLaplacianKernel {
+  const Vec<Dim, Real>* x;
+  NeighbourView nb;
+  Real inv_radius;
+  const Vec<Dim, Real>* u;
+  Vec<Dim, Real>* out;
+  std::uint8_t* quality;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    const Vec<Dim, Real> xi = x[i];
+    const Vec<Dim, Real> ui = u[i];
+    Mat<Dim, Real> moment = Mat<Dim, Real>::Zero(), ux = Mat<Dim, Real>::Zero();
+    Vec<Dim, Real> o = Vec<Dim, Real>::Zero(), su = Vec<Dim, Real>::Zero(), r2x = Vec<Dim, Real>::Zero();
+    Real sr2(0);
+    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
+      const Real w = K::w(r * inv_radius);
+      const Vec<Dim, Real> wu = w * (u[j] - ui);
+      const Real wr2 = w * r * r;
+      moment += w * (xij * xij.transpose());
+      o += w * xij;
+      su += wu;
+      ux += xij * wu.transpose();  // column a: sum_j psi_ij u_ij,a x_ij
+      sr2 += wr2;
+      r2x += wr2 * xij;
+    });
+    Mat<Dim, Real> b;
+    const std::uint8_t flag = guarded_inverse<Dim, Real>(moment, b);
+    const Vec<Dim, Real> bo = b * o;
+    const Real den = sr2 - bo.dot(r2x);
+    if (den > Real(0)) {
+      for (int a = 0; a < Dim; ++a) out[i][a] = Real(2 * Dim) * (su[a] - bo.dot(ux.col(a))) / den;
+      quality[i] = flag;
+    } else {
+      out[i] = Vec<Dim, Real>::Zero();
+      quality[i] = nb.offsets[i + 1] > nb.offsets[i] ? stencil_degenerate : stencil_isolated;
+    }
+  }
+};
+
 /// Basic inversion version, eqs. (3.43)-(3.44):
 ///   l_i = B~_i sum_j 2 psi_ij s_ij (f_ij - x_ij . <grad f>_i),  <lap f>_i = I . l_i,
 ///   B~_i = (sum_j psi_ij s_ij s_ij^T)^-1.
