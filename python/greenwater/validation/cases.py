@@ -284,6 +284,9 @@ def main(argv=None) -> int:
     p.add_argument("case", choices=[*_CASES, "all"])
     p.add_argument("--quick", action="store_true", help="coarse resolutions (what the default tests run)")
     p.add_argument("--output", default="results/validation", help="folder for results and charts")
+    p.add_argument("--fine", action="store_true",
+                   help="lobovsky: the 3D case also at the thesis's spacing, 5 mm (216 000 points), all three 3D "
+                        "spacings until 0.5 s (about 55 min on 2 cores)")
     a = p.parse_args(argv)
     out = Path(a.output)
     out.mkdir(parents=True, exist_ok=True)
@@ -299,6 +302,8 @@ def main(argv=None) -> int:
             records += lobovsky_resolutions(out, 2, (0.02,) if a.quick else (0.01, 0.005), until=0.6)
             if a.quick:
                 records.append(lobovsky(out, 3, spacing=0.03, until=0.45))
+            elif a.fine:  # plus 216 000 points at 5 mm: 476 steps in 52 min on 2 cores (2026-12-14)
+                records += lobovsky_resolutions(out, 3, (0.02, 0.01, 0.005), until=0.5)
             else:  # 3150 and 27000 points; the second takes about 11 min on 2 cores
                 records += lobovsky_resolutions(out, 3, (0.02, 0.01), until=0.6)
         elif name == "cavity":
