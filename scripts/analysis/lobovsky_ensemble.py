@@ -68,7 +68,14 @@ def main(argv=None) -> None:
     variants = [(name, json.loads(text)) for name, text in (a.variant or [("default", "{}")])]
     print(f"Lobovsky 2D, spacing {a.spacing:g} m, {a.runs} runs per variant; sensor 1, medians (range)")
     for name, variant in variants:
-        runs = [r for r in (run_once(a.spacing, variant, s) for s in range(a.runs)) if r is not None]
+        runs = []
+        for seed in range(a.runs):  # each run reported as it ends, so a cut-off ensemble keeps what it had
+            r = run_once(a.spacing, variant, seed)
+            if r is None:
+                continue
+            runs.append(r)
+            print(f"  {name} run {seed}: noise {r['noise']:.0f} Pa, after {r['late']:.0f}, impulse {r['impulse']:.0f} Pa s, "
+                  f"peak {r['peak']:.0f} Pa, {r['steps']} steps, {r['wall']:.0f} s", flush=True)
         if not runs:
             print(f"{name}: every run stopped")
             continue
