@@ -200,27 +200,44 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {
-      if (v == LaplacianVariant::sum) {  // S_i of (3.36), then beta_i 2d / S_i
-        auto s_of = [&](const Vec<Dim, Real>& bo) {
-          double s = 0;
-          for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
-            const Vec<Dim, Real> xk = x[nb.indices[e]] - x[i];
-            const double xb = double(xk.dot(bo));
-            const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
-            s += wl(xk.norm()) * double(xk.squaredNorm()) * c;
-          }
-          return s;
-        };
-        double s = s_of(bo_[i]);
-        if (!(s > 0.0)) {  // degenerate: drop the irregularity correction on this row
-          bo_[i].setZero();
-          s = s_of(bo_[i]);
-          degenerate[i] = 1;
-        }
-        laplacian_factor_[i] = s > 0.0 ? Real(double(beta_[i]) * 2.0 * Dim / s) : Real(0);
-      }
       double total = 0;
-      interior_coefficients(i, total);
+      if (v == LaplacianVariant::sum) {
+        // S_i of (3.36), then beta_i 2d / S_i, then the row's off-diagonal sum (3.57); the
+        // weighting is resolved at compile time (the same values as interior_coefficients)
+        visit_weighting(kl, [&](auto weighting) {
+          using K = decltype(weighting);
+          auto w = [h](double r) {
+            const double q = r / h;
+            return q < 0.0 || q >= 1.0 ? 0.0 : K::w(q);
+          };
+          auto s_of = [&](const Vec<Dim, Real>& bo) {
+            double s = 0;
+            for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+              const Vec<Dim, Real> xk = x[nb.indices[e]] - x[i];
+              const double xb = double(xk.dot(bo));
+              const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
+              s += w(double(xk.norm())) * double(xk.squaredNorm()) * c;
+            }
+            return s;
+          };
+          double s = s_of(bo_[i]);
+          if (!(s > 0.0)) {  // degenerate: drop the irregularity correction on this row
+            bo_[i].setZero();
+            s = s_of(bo_[i]);
+            degenerate[i] = 1;
+          }
+          laplacian_factor_[i] = s > 0.0 ? Real(double(beta_[i]) * 2.0 * Dim / s) : Real(0);
+          const double lf = double(laplacian_factor_[i]);
+          for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+            const Vec<Dim, Real> xij = x[nb.indices[e]] - x[i];
+            const double xb = double(xij.dot(bo_[i]));
+            const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
+            total += w(double(xij.norm())) * (lf * c + double(grad_term_[i].dot(xij)));
+          }
+        });
+      } else {
+        interior_coefficients(i, total);
+      }
       if (total > 0.0) {
         const double keep = 1.0 - double(bc_.pull[i]);  // 1 - w of a blended row
         scale_[i] = Real(keep / total);

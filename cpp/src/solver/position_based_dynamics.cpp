@@ -96,10 +96,14 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   const Real ww = s.wall_weight;
   const std::uint8_t* two_sided = s.two_sided;
   std::vector<Real> rho(static_cast<std::size_t>(nf)), lambda(static_cast<std::size_t>(n), Real(0));
+  // grad_i W_ij / (rho_rest r_ij) of each pair, from the constraint pass, reused by the position
+  // update of the same iteration (the positions do not change in between)
+  std::vector<Real> pair_factor(static_cast<std::size_t>(off[nf]));
   std::vector<V> dx(static_cast<std::size_t>(nf));
   V* xp = x.data();
   Real* rp = rho.data();
   Real* lp = lambda.data();
+  Real* fp = pair_factor.data();
   V* dp = dx.data();
 
   auto density = [=](Index i) {
@@ -113,15 +117,10 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   };
 
   for (int it = 0; it < s.iterations; ++it) {
-    // (3.96)-(3.97): lambda_i from the constraint and its gradients
+    // (3.96)-(3.97): the density (3.92), then lambda_i from the constraint and its gradients, in
+    // one pass over the pairs
     parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      const Real r = density(i);
-      rp[i] = r;
-      const Real c = r / target - Real(1);  // (3.92), clamped near a free surface
-      if (!(c > 0) && !(two_sided && two_sided[i] && c < 0)) {
-        lp[i] = 0;
-        return;
-      }
+      Real r = Kernel::w(Real(0));
       V gi = V::Zero();
       Real sum2 = 0;
       for (Index k = off[i]; k < off[i + 1]; ++k) {
@@ -129,11 +128,27 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
         const V d = xp[i] - xp[j];
         const Real r_ij = d.norm();
         const Real q = r_ij / h;
-        if (!(q < 1) || r_ij <= Real(0)) continue;
+        if (!(q < 1)) {
+          fp[k] = 0;
+          continue;
+        }
         const Real wj = j < nf ? Real(1) : ww;
-        const V g = (wj * Kernel::dw(q) / (h * r_ij)) * d * inv_rest;  // grad_i W_ij / rho_rest
+        r += wj * Kernel::w(q);
+        if (r_ij <= Real(0)) {
+          fp[k] = 0;
+          continue;
+        }
+        const Real f = wj * Kernel::dw(q) / (h * r_ij);
+        fp[k] = f;
+        const V g = f * d * inv_rest;  // grad_i W_ij / rho_rest
         gi += g;
         if (j < nf) sum2 += g.squaredNorm();  // wall points do not move: no k = j term
+      }
+      rp[i] = r;
+      const Real c = r / target - Real(1);  // (3.92), clamped near a free surface
+      if (!(c > 0) && !(two_sided && two_sided[i] && c < 0)) {
+        lp[i] = 0;
+        return;
       }
       sum2 += gi.squaredNorm();
       lp[i] = -c / (sum2 + eps);
@@ -143,12 +158,7 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
       V d = V::Zero();
       for (Index k = off[i]; k < off[i + 1]; ++k) {
         const Index j = idx[k];
-        const V e = xp[i] - xp[j];
-        const Real r_ij = e.norm();
-        const Real q = r_ij / h;
-        if (!(q < 1) || r_ij <= Real(0)) continue;
-        const Real wj = j < nf ? Real(1) : ww;
-        d += (lp[i] + lp[j]) * (wj * Kernel::dw(q) / (h * r_ij)) * e * inv_rest;
+        d += (lp[i] + lp[j]) * fp[k] * (xp[i] - xp[j]) * inv_rest;
       }
       const Real len = d.norm();
       if (len > max_step) d *= max_step / len;
