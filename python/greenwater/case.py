@@ -31,8 +31,8 @@ pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrc
 pressure_solver.max_iterations     integer >= 1 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
-                                   multigrid; auto: amg for 2D clouds of 10k+ points with a free
-                                   surface, jacobi otherwise (docs/architecture.md)
+                                   multigrid; auto: amg for clouds with a free surface of 10k+
+                                   points in 2D, 50k+ in 3D, jacobi otherwise (docs/architecture.md)
 pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "none" | "all" |
                                    "next_to_dirichlet" ["none"]; the clamp breaks the rows'
                                    exactness for linear fields next to walls (hydrostatic pressure

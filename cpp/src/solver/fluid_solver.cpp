@@ -440,8 +440,11 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   for (Index i = 0; i < nf; ++i) no_force[i] = (gq[i] & (stencil_isolated | stencil_ill_conditioned)) != 0;
   // AMG only where the equation has Dirichlet points: on the confined (all-Neumann, shifted)
   // cavity it converged in 10 iterations a step but the flow went unstable at t = 18.7 s (50^2;
-  // Jacobi runs to 30 s), so the singular case keeps Jacobi.
-  const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && Dim == 2 && n >= 10000));
+  // Jacobi runs to 30 s), so the singular case keeps Jacobi. auto: from 10k rows in 2D, from 50k
+  // in 3D, where Jacobi's iterations (which grow with the cloud) cost more than the V-cycle
+  // (measured, docs/architecture.md, session 9: 3D x1.0 at 27k, x1.1 at 64k, x1.7 at 216k rows).
+  const Index amg_rows = Dim == 2 ? 10000 : 50000;
+  const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && n >= amg_rows));
   if (use_amg) {
     const krylov::AmgPreconditioner<Real> amg(poisson->assemble());
     kr = krylov::solve(method, *poisson, amg, b.data(), p.data(), control);

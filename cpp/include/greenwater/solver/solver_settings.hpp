@@ -38,9 +38,9 @@ struct SolverSettings {
   int max_iterations = 700;
   double max_error = 1e-6;          // relative residual
   // jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
-  // (krylov/amg.hpp), rebuilt every step; auto: amg for 2D systems of at least 10k rows with a
-  // Dirichlet point, jacobi otherwise (measured, docs/architecture.md: x1.68 at 20k and x2.48 at
-  // 80k points, x1.13 at 5k, x0.94 on the 3D Lobovsky case); none
+  // (krylov/amg.hpp), rebuilt every step; auto: amg for systems with a Dirichlet point of at
+  // least 10k rows in 2D and 50k in 3D, jacobi otherwise (measured, docs/architecture.md: 2D x1.68
+  // at 20k and x2.48 at 80k points, x1.13 at 5k; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k); none
   std::string preconditioner = "auto";
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
