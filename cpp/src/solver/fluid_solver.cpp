@@ -137,6 +137,7 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
   const Index* idx = nb.indices.data();
   const double dmin2 = std::pow(st.min_distance * double(delta_), 2);
   const double d = double(delta_);
+  const bool wall_pairs = st.time_step_wall_pairs;
   std::vector<double> limit(static_cast<std::size_t>(n));
   double* lim = limit.data();
   parallel_for(backend::OpenMP{}, n, [=](Index i) {
@@ -145,6 +146,7 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
     if (ui > 0) best = st.cfl * d / ui;  // (3.86)
     for (Index k = off[i]; k < off[i + 1]; ++k) {
       const Index j = idx[k];
+      if (!wall_pairs && j >= n) continue;
       const Eigen::Matrix<double, Dim, 1> xij = (x[i] - x[j]).template cast<double>();
       const Eigen::Matrix<double, Dim, 1> uij = (u[i] - u[j]).template cast<double>();
       const double uu = uij.squaredNorm(), xu = xij.dot(uij), xx = xij.squaredNorm();
