@@ -44,6 +44,8 @@ integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
 integration.time_step.fixed        dt, > 0; required with mode "fixed", refused otherwise
 integration.time_step.cfl          eps_c of eq. (3.86), > 0 [1.8]
 integration.time_step.min_distance Delta_min of eq. (3.100), units of spacing, 0 < x < 1 [0.4]
+integration.time_step.wall_pairs   (3.100) also between fluid and boundary points, true | false [false];
+                                   true suits confined flows (the cavity), false impacts
 integration.time_step.viscous      explicit viscosity bound dt <= x (1/2)^d Delta^2 / nu, 0 < x <= 1 [0.25]
 integration.time_step.max          largest dt, > 0 [None]
 integration.time_step.initial      first dt, > 0, <= max [None]
@@ -125,7 +127,7 @@ CASE_DEFAULTS = {
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
     "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "auto", "positive_stencil": "none"},
     "integration": {"velocity": 2, "position": 2},
-    "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4,
+    "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False,
                               "max": None, "initial": None, "viscous": 0.25},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
@@ -486,6 +488,7 @@ class _Validator:
             "fixed": lambda p, x: self.number(p, x, gt=0, unit="s"),
             "cfl": lambda p, x: self.number(p, x, gt=0),
             "min_distance": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
+            "wall_pairs": lambda p, x: self.boolean(p, x),
             "viscous": lambda p, x: self.number(p, x, gt=0, le=1),
             "max": lambda p, x: self.optional_positive(p, x, "s"),
             "initial": lambda p, x: self.optional_positive(p, x, "s"),

@@ -39,7 +39,7 @@ def solver_settings(case: dict) -> dict:
         density=case["fluid"]["density"], viscosity=case["fluid"]["viscosity"], gravity=list(case["gravity"]),
         velocity_scheme=integ["velocity"], position_order=integ["position"],
         fixed_time_step=ts["mode"] == "fixed", time_step=ts["fixed"] or 0.0, cfl=ts["cfl"],
-        min_distance=ts["min_distance"], viscous_safety=ts["viscous"], max_time_step=ts["max"] if ts["max"] else math.inf,
+        min_distance=ts["min_distance"], time_step_wall_pairs=ts["wall_pairs"], viscous_safety=ts["viscous"], max_time_step=ts["max"] if ts["max"] else math.inf,
         initial_time_step=ts["initial"] or 0.0,
         solver=ps["solver"], max_iterations=ps["max_iterations"], max_error=ps["max_error"],
         preconditioner=ps["preconditioner"], positive_stencil=ps["positive_stencil"],

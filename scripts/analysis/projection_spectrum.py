@@ -26,8 +26,11 @@ import numpy as np
 from greenwater import _core
 
 
-def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jitter: float = 0.0,
-          tangential: bool = False):
+def assemble(m: int, free_surface: bool, lambda_l: float = 1.0, variant: str = "sum", jitter: float = 0.0) -> dict:
+    """The lattice, its boundary points and the three operators: A (the pressure matrix with its
+    wall rows), R (values -> right-hand side), G (gradient at the fluid points, 2 rows a point, of
+    the pressures at all points), D (divergence at all points of the fluid velocities, the boundary
+    points at rest)."""
     d = 1.0 / m
     h = 2.4 * d
     g = (np.arange(m) + 0.5) * d
@@ -78,6 +81,16 @@ def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jit
             u = np.zeros((n, 2))
             u[j, a] = 1
             D[:, 2 * j + a] = ops.divergence(u, "spiked")
+    return dict(A=A, R=R, G=G, D=D, ops=ops, kind=kind, xf=xf, nf=nf, n=n, walls=walls, eye=eye, parent=parent,
+                normal=normal)
+
+
+def build(m: int, free_surface: bool, lambda_l: float, variant: str = "sum", jitter: float = 0.0,
+          tangential: bool = False):
+    a = assemble(m, free_surface, lambda_l, variant, jitter)
+    A, R, G, D, ops, kind, xf, nf, n, walls, eye = (a[k] for k in ("A", "R", "G", "D", "ops", "kind", "xf", "nf", "n",
+                                                                   "walls", "eye"))
+    d = 1.0 / m
     interior = np.where(kind[:nf] == 0)[0]
     E = np.zeros((n, len(interior)))
     E[interior, np.arange(len(interior))] = 1

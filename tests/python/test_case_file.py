@@ -70,7 +70,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
                                     "preconditioner": "auto", "positive_stencil": "none"}
     assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
-        "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "max": None, "initial": None, "viscous": 0.25}}
+        "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
     assert c["reordering"] == {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False}
@@ -161,6 +161,8 @@ def test_optional_fields_are_normalised(tmp_path):
     (lambda r: part(r, "pressure_solver").update(max_iterations=10.5),
      "pressure_solver.max_iterations: expected an integer"),
     (lambda r: part(r, "output").update(probes_every_step=1), "output.probes_every_step: expected true or false"),
+    (lambda r: part(r, "integration").update(time_step={"wall_pairs": "yes"}),
+     "integration.time_step.wall_pairs: expected true or false"),
     (lambda r: r["fluid"].update(viscosity=float("nan")), "fluid.viscosity: expected a finite number"),
     (lambda r: r.update(fluid=3), "fluid: expected an object"),
     # out of range
@@ -277,3 +279,11 @@ def test_positive_stencil_choice_names_the_field():
     assert any(e.startswith("pressure_solver.positive_stencil") and "all" in e for e in errors), errors
     raw["pressure_solver"] = {"positive_stencil": "next_to_dirichlet"}
     assert validate_case(raw)["pressure_solver"]["positive_stencil"] == "next_to_dirichlet"
+
+
+def test_wall_pairs_reach_the_solver_settings():
+    from greenwater.simulation import solver_settings
+    assert solver_settings(validate_case(case_2d()))["time_step_wall_pairs"] is False
+    raw = case_2d()
+    part(raw, "integration").update(time_step={"wall_pairs": True})
+    assert solver_settings(validate_case(raw))["time_step_wall_pairs"] is True
