@@ -26,7 +26,8 @@ at a = 0.15 / 1:
 - adjoint divergence everywhere: 1.0000 (no mode grows), but it is not consistent: on a
   divergence-free field that meets the walls it gives up to 14 1/s in the wall band at m = 24 (the
   solver's: 2.7, from the no-slip jump) and 1.4 in the interior within 2h of a boundary.
-In the Lobovsky flow both wall-band sources blew up (docs/architecture.md).
+In the Lobovsky flow the band source blew up, with the feedback b = lambda_F dt and without it
+(docs/architecture.md).
 """
 from __future__ import annotations
 
