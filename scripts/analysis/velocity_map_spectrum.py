@@ -26,6 +26,9 @@ at a = 0.15 / 1:
 - adjoint divergence everywhere: 1.0000 (no mode grows), but it is not consistent: on a
   divergence-free field that meets the walls it gives up to 14 1/s in the wall band at m = 24 (the
   solver's: 2.7, from the no-slip jump) and 1.4 in the interior within 2h of a boundary.
+- in the band half (3.23), half adjoint: 1.0009 / 1.0057, as the solver's, with a band error of
+  2.6 1/s against 1.0 for (3.23) and 4.4 for the adjoint (m = 12); in the flow (over the fluid
+  points only, 1.0009 / 1.0058 here) the noise rose to ~2 kPa.
 In the Lobovsky flow the band source blew up, with the feedback b = lambda_F dt and without it
 (docs/architecture.md).
 """
@@ -105,6 +108,8 @@ def main(argv=None) -> int:
         print(f"  fluid-only divergence in the band        "
               f"{largest(velocity_map(p, a, 0, 1, ops['divergence'], ops['fluid-only'])):.4f}")
         print(f"  adjoint divergence everywhere            {largest(velocity_map(p, a, 0, 0, ops['adjoint'])):.4f}")
+        half = 0.5 * (ops["divergence"] + ops["adjoint"])
+        print(f"  half (3.23), half adjoint in the band    {largest(velocity_map(p, a, 0, 1, ops['divergence'], half)):.4f}")
     return 0
 
 
