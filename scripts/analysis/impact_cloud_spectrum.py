@@ -3,7 +3,8 @@ session 10): the velocity map of `velocity_map_spectrum.py`, u -> (I - G L^-1 R 
 solver's own cloud at an instant of the impact instead of a lattice, with each point's damping
 a_i = min(c_max,i dt / Delta, 1) of (3.70) taken from the snapshot's velocities.
 
-Boundary points are rebuilt as the solver builds them (one projection per wall within one spacing);
+Boundary points are rebuilt as the solver builds them (one projection per wall within one spacing;
+left out: the merge of boundary points closer than 0.3 spacing and the gradient guard);
 free-surface points are the snapshot's; the Krylov solve is replaced by a sparse LU. The largest
 growth factors |1 + mu| come from ARPACK (eigenvalues mu of -G L^-1 R S with the largest real part).
 
