@@ -14,7 +14,9 @@ Measured 2026-12-17 (5 mm, seed 0, t = 0.4366 s, dt = 0.475 ms; a = 0.16 median 
 corner, 0.53 at most): the solver's step (no source within a spacing of a wall) grows modes at the
 sensor corner by 1.023 a step (at x = 1.599, z = 0.018 m: two spacings from the wall, beyond the
 band) and 1.013 (x = 1.603, z = 0.035); with the source in the band too, 1.062 at the corner point.
-On the regular 12^2 lattice the solver's step grows nothing faster than 1.0008.
+On the regular 12^2 lattice the solver's step grows nothing faster than 1.0008. The modes live in
+the tongue running up the wall, between the free surface and the wall band; every Laplacian
+variant gives them (naive 1.018, full inverse 1.044, basic inverse 1.054).
 """
 from __future__ import annotations
 
