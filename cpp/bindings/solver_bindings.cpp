@@ -54,7 +54,7 @@ SolverSettings settings_of(const py::dict& d) {
                                 "max_error", "preconditioner", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
                                 "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_blend", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
-                                "pbd_relaxation", "pbd_velocity_update", "pbd_take_back", "viscous_safety", "lambda_b_velocity", "density_source", "wall_damping_layers", "wall_damping_ramp", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
+                                "pbd_relaxation", "pbd_velocity_update", "pbd_take_back", "viscous_safety", "lambda_b_velocity", "density_source", "sound_speed", "wall_damping_layers", "wall_damping_ramp", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
   for (auto item : d) {
     const std::string k = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
@@ -106,6 +106,7 @@ SolverSettings settings_of(const py::dict& d) {
   s.viscous_safety = get(d, "viscous_safety", s.viscous_safety);
   s.lambda_b_velocity = get(d, "lambda_b_velocity", s.lambda_b_velocity);
   s.density_source = get(d, "density_source", s.density_source);
+  s.sound_speed = get(d, "sound_speed", s.sound_speed);
   s.wall_damping_layers = get(d, "wall_damping_layers", s.wall_damping_layers);
   s.wall_damping_ramp = get(d, "wall_damping_ramp", s.wall_damping_ramp);
   s.positive_stencil = get(d, "positive_stencil", s.positive_stencil);

@@ -76,6 +76,12 @@ divergence_damping.density_source  kappa of a density-error source rho kappa (1 
                                    away from the free surface (closes voids in confined flows), >= 0 [0]
 divergence_damping.lambda_v        eq. (3.74), the wall-normal velocity feedback at the rate
                                    lambda_v / dt, 0 <= x <= 1 [0]
+divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
+                                   (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
+                                   height (0 without gravity). Interior rows become
+                                   lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
+                                   pressure builds over a few steps instead of overshooting
+                                   (Lobovsky 2D: impact noise / 4, docs/architecture.md) ["auto"]
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]
@@ -133,7 +139,8 @@ CASE_DEFAULTS = {
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0},
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0,
+                           "sound_speed": "auto"},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
@@ -266,6 +273,14 @@ class _Validator:
             self.error(path, f"must be {limits}, got {x:g}")
             return None
         return x
+
+    def sound_speed(self, path, x):
+        if x == "auto":
+            return x
+        if isinstance(x, str):
+            self.error(path, f'expected a speed in m/s (>= 0, 0 for incompressible) or "auto", got {_show(x)}')
+            return None
+        return self.number(path, x, ge=0, unit="m/s; 0 for incompressible, or \"auto\"")
 
     def optional_positive(self, path, x, unit=""):
         return None if x is None else self.number(path, x, gt=0, unit=unit)
@@ -409,6 +424,7 @@ class _Validator:
             "wall_layers": lambda p, x: self.number(p, x, ge=0, unit="units of spacing"),
             "density_source": lambda p, x: self.number(p, x, ge=0),
             "lambda_v": lambda p, x: self.number(p, x, ge=0, le=1),
+            "sound_speed": self.sound_speed,
         })
         case["output"], _ = self.section("output", raw.get("output", {}), {
             "directory": self.directory,

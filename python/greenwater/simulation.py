@@ -47,6 +47,7 @@ def solver_settings(case: dict) -> dict:
         lambda_b=case["divergence_damping"]["lambda_b"], wall_damping_layers=case["divergence_damping"]["wall_layers"],
         density_source=case["divergence_damping"]["density_source"],
         lambda_b_velocity=case["divergence_damping"]["lambda_v"],
+        **({} if case["divergence_damping"]["sound_speed"] == "auto" else {"sound_speed": case["divergence_damping"]["sound_speed"]}),
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
         pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_take_back=pbd["take_back"],
         pbd_two_sided=pbd["two_sided"],
@@ -54,6 +55,22 @@ def solver_settings(case: dict) -> dict:
     if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
         s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
     return s
+
+
+def auto_sound_speed(points, gravity) -> float:
+    """divergence_damping.sound_speed "auto": c_S = 6 sqrt(g H), H the fluid's initial height (its
+    extent along gravity); 0 (incompressible) without gravity. sqrt(g H) is the scale of the flow
+    speeds a column of height H reaches (a dam-break front runs at about 2 sqrt(g H)), so c_S is
+    about three times the front speed. Measured on the Lobovsky 2D impact (H = 0.3 m, sqrt(g H) =
+    1.7 m/s; 10 runs each at 5 mm, docs/architecture.md): c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave
+    impact noise 48 / 34 / 43 / 45 / 55 / 95 Pa against 193 Pa incompressible; below 7.5 m/s the
+    impulse falls and the step shrinks. auto gives 10.3 m/s there."""
+    g = np.asarray(gravity, float)
+    gn = float(np.linalg.norm(g))
+    if gn == 0 or len(points) == 0:
+        return 0.0
+    z = np.asarray(points, float) @ (-g[: np.asarray(points).shape[1]] / gn)
+    return 6.0 * math.sqrt(gn * float(z.max() - z.min()))
 
 
 class Simulation:
@@ -109,8 +126,11 @@ class Simulation:
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
                  for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
+        settings = solver_settings(c)
+        settings.setdefault("sound_speed", auto_sound_speed(points, c["gravity"]))
+        self.sound_speed = settings["sound_speed"]
         try:
-            self._solver = cls(solver_settings(c), [p for _, p in solids], walls, points,
+            self._solver = cls(settings, [p for _, p in solids], walls, points,
                                np.asarray(c["fluid"]["initial_velocity"], self.dtype))
         except ValueError as e:
             raise CaseError([str(e)]) from None
@@ -289,4 +309,5 @@ class Simulation:
             "points_removed": int(self._solver.total_removed),
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
+            "sound_speed": float(self.sound_speed),
         }

@@ -223,6 +223,63 @@ TEST(FluidSolver, NearlyFlatStencilGetsNoPressureForceAcrossIt) {
   EXPECT_GT(filament_acceleration(0.0), 100 * 9.81);  // (3.10) across the filament, unguarded
 }
 
+/// The still tank after one step at rest, then one step with a converging velocity field
+/// u = -a (x - 0.5, 0): fluid pressures before and after the second step.
+std::pair<std::vector<double>, std::vector<double>> squeezed_tank_pressures(double sound_speed) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  SolverSettings s;
+  s.spacing = d;
+  s.fixed_time_step = true;
+  s.time_step = 1e-3;
+  s.sound_speed = sound_speed;
+  s.max_error = 1e-12;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  solver.step();
+  std::vector<double> before, after;
+  std::vector<V2> u;
+  for (Index i = 0; i < solver.fluid_size(); ++i) {
+    before.push_back(solver.cloud().pressure[i]);
+    u.push_back(V2(-0.5 * (solver.cloud().position[i].x() - 0.5), 0));
+  }
+  solver.set_fluid_velocity(u);
+  solver.step();
+  for (Index i = 0; i < solver.fluid_size(); ++i) after.push_back(solver.cloud().pressure[i]);
+  return {before, after};
+}
+
+TEST(FluidSolver, QuasiCompressibleRowsRelaxTowardsTheIncompressiblePressure) {
+  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u: a steady field is unchanged (the tank at
+  // rest stays exactly hydrostatic), a sudden source moves the pressure only part of the way from
+  // p_n towards the incompressible answer, and all of it as c_S grows.
+  const auto [p0, inc] = squeezed_tank_pressures(0.0);
+  const auto [q0, slow] = squeezed_tank_pressures(20.0);
+  const auto [r0, fast] = squeezed_tank_pressures(1e4);
+  double change_inc = 0, change_slow = 0, off_fast = 0, off_rest = 0;
+  for (std::size_t i = 0; i < p0.size(); ++i) {
+    change_inc += std::abs(inc[i] - p0[i]);
+    change_slow += std::abs(slow[i] - q0[i]);
+    off_fast = std::max(off_fast, std::abs(fast[i] - inc[i]));
+    off_rest = std::max(off_rest, std::abs(q0[i] - p0[i]));
+  }
+  EXPECT_LT(off_rest, 1e-6 * 1000 * 9.81 * 0.5);     // the first step is solved incompressible
+  EXPECT_GT(change_inc, 1e-3 * 1000 * 9.81 * 0.5 * p0.size());  // the squeeze moves the pressure
+  // c_S dt = 20 mm against a tank 1 m wide: its large-scale pressure moves by 1.3 % (measured)
+  EXPECT_LT(change_slow, 0.1 * change_inc);
+  EXPECT_GT(change_slow, 0.0);
+  EXPECT_LT(off_fast, 1e-2 * change_inc / p0.size());  // measured 0.17 % of the mean change
+  Tank t = still_tank(0.05);
+  SolverSettings s;
+  s.spacing = 0.05;
+  s.sound_speed = 2.0;
+  FluidSolver<2, double> rest(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  for (int k = 0; k < 5; ++k) rest.step();
+  double worst = 0;
+  for (Index i = 0; i < rest.fluid_size(); ++i)
+    worst = std::max(worst, std::abs(rest.cloud().pressure[i] - 1000 * 9.81 * (0.5 - rest.cloud().position[i].y())));
+  EXPECT_LT(worst / (1000 * 9.81 * 0.5), 1e-3);
+}
+
 TEST(FluidSolver, BadSettingsNameTheField) {
   Tank t = still_tank(0.05);
   SolverSettings s;

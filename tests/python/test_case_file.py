@@ -3,6 +3,7 @@
 import copy
 import json
 
+import numpy as np
 import pytest
 
 from greenwater.case import CaseError, load_case, validate_case
@@ -75,7 +76,8 @@ def test_minimal_2d_case_gets_every_default():
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
     assert c["reordering"] == {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False}
     assert c["free_surface"] == {"detect": True, "threshold": 0.5, "scan_radius": 0.8}
-    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0}
+    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0,
+                                        "sound_speed": "auto"}
     assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True}
     assert c["patches"]["tank"] == {
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],
@@ -163,6 +165,10 @@ def test_optional_fields_are_normalised(tmp_path):
     (lambda r: part(r, "output").update(probes_every_step=1), "output.probes_every_step: expected true or false"),
     (lambda r: part(r, "integration").update(time_step={"wall_pairs": "yes"}),
      "integration.time_step.wall_pairs: expected true or false"),
+    (lambda r: part(r, "divergence_damping").update(sound_speed="fast"),
+     "divergence_damping.sound_speed: expected a speed in m/s (>= 0, 0 for incompressible) or \"auto\", got \"fast\""),
+    (lambda r: part(r, "divergence_damping").update(sound_speed=-1),
+     "divergence_damping.sound_speed: must be >= 0"),
     (lambda r: r["fluid"].update(viscosity=float("nan")), "fluid.viscosity: expected a finite number"),
     (lambda r: r.update(fluid=3), "fluid: expected an object"),
     # out of range
@@ -287,3 +293,23 @@ def test_wall_pairs_reach_the_solver_settings():
     raw = case_2d()
     part(raw, "integration").update(time_step={"wall_pairs": True})
     assert solver_settings(validate_case(raw))["time_step_wall_pairs"] is True
+
+
+def test_sound_speed_reaches_the_solver():
+    # "auto" is resolved from the flood-filled fluid: 6 sqrt(g H), H the fluid's height; a number
+    # (0: incompressible) is passed as given; no gravity gives 0
+    import math
+    import greenwater as gw
+    from greenwater.simulation import auto_sound_speed, solver_settings
+    assert "sound_speed" not in solver_settings(validate_case(case_2d()))
+    raw = case_2d()
+    part(raw, "divergence_damping").update(sound_speed=12.5)
+    assert solver_settings(validate_case(raw))["sound_speed"] == 12.5
+    pts = np.array([[0.0, 0.0], [0.3, 0.0], [0.1, 0.25]])
+    assert auto_sound_speed(pts, [0.0, -9.81]) == pytest.approx(6 * math.sqrt(9.81 * 0.25))
+    assert auto_sound_speed(pts, [-9.81, 0.0]) == pytest.approx(6 * math.sqrt(9.81 * 0.3))
+    assert auto_sound_speed(pts, [0.0, 0.0]) == 0.0
+    sim = gw.Simulation(case_2d(), name="auto")
+    z = np.asarray(sim.positions)[:, 1]
+    assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())))
+    assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed

@@ -78,6 +78,8 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   require(!st.fixed_time_step || st.time_step > 0, "integration.time_step.fixed must be positive");
   require(st.pbd_radius > 1.0, "reordering.radius must exceed 1 (in units of spacing)");
   require(st.free_surface_blend >= 0 && st.free_surface_blend < 1, "free_surface_blend must lie in [0, 1)");
+  require(st.sound_speed >= 0 && std::isfinite(st.sound_speed),
+          "divergence_damping.sound_speed must be >= 0 (m/s; 0 for incompressible)");
   require(st.wall_damping_ramp >= 0, "wall_damping_ramp must not be negative");
   require(st.preconditioner == "auto" || st.preconditioner == "jacobi" || st.preconditioner == "amg" ||
               st.preconditioner == "none",
@@ -393,7 +395,25 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
         if (bc.kind[i] == BoundaryCondition::interior) values[i] += shift;
     }
   }
-  auto poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, PoissonCoefficients<Dim, Real>{}, popt);
+  // Quasi-compressible rows: the pressure propagates at a finite speed c_S (the pressure
+  // propagation velocity of (3.69)), (1 / (rho c_S^2)) Dp/Dt = -div u. Taken implicitly over the
+  // step, as in an implicit-Euler acoustic step, the interior rows become
+  //   lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u          (p_n the point's last pressure).
+  // A steady field (hydrostatics) is unchanged; the term vanishes as c_S -> infinity and, at a
+  // fixed CFL number, as Delta -> 0. An impulsive source is spread over ~Delta / (c_S dt) steps
+  // instead of being forced in one, the overshoot that §3.6.3 blames for impact oscillations.
+  // The first step has no last pressure (p_n = 0, not the field's): it is solved incompressible.
+  PoissonCoefficients<Dim, Real> coefficients;
+  if (st.sound_speed > 0 && steps_ > 0) {
+    const Real kappa = Real(1) / (Real(st.sound_speed) * Real(st.sound_speed) * dt * dt);
+    coefficients.reaction.assign(static_cast<std::size_t>(n), Real(0));
+    for (Index i = 0; i < nf; ++i)
+      if (bc.kind[i] == BoundaryCondition::interior) {
+        coefficients.reaction[i] = kappa;
+        values[i] -= kappa * cloud_.pressure[i];
+      }
+  }
+  auto poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, coefficients, popt);
   if (!rep.singular) {
     // Every clump needs a Dirichlet point (§3.6.2): a clump without one gets its representative.
     const std::vector<Index> clumps = poisson->unconstrained_clumps();
@@ -416,7 +436,9 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
             values[b] = 0;
           }
       }
-      poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, PoissonCoefficients<Dim, Real>{}, popt);
+      if (!coefficients.reaction.empty())
+        for (Index r : clumps) coefficients.reaction[r >= nf ? cloud_.parent[r] : r] = 0;
+      poisson = std::make_unique<PoissonOperator<Dim, Real>>(*ops, bc, coefficients, popt);
     }
   }
   std::vector<Real> b(static_cast<std::size_t>(n));

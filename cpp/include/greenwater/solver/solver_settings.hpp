@@ -60,6 +60,9 @@ struct SolverSettings {
   double c_min = 0.0;               // m/s, floor of the damping speed
   double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (fluid_solver.cpp)
   double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
+  // Pressure propagation speed c_S (m/s, (3.69)) of the quasi-compressible interior rows
+  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (fluid_solver.cpp); 0: incompressible
+  double sound_speed = 0.0;
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
   // and the source fades in over this many Delta beyond that (0: a sharp edge). Measured (Lobovsky
