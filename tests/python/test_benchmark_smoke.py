@@ -106,3 +106,14 @@ def test_solver_benchmark_compares_preconditioners(tmp_path, capsys):
     # a V-cycle per application: several times fewer Krylov iterations than the diagonal
     assert rows[1]["iterations"] * 4 < rows[0]["iterations"]
     assert "(x" in capsys.readouterr().out
+
+
+def test_solver_benchmark_compares_sound_speeds(tmp_path):
+    from greenwater.benchmarks import solver
+
+    out = tmp_path / "bench.json"
+    assert solver.main(["--sizes", "800", "--steps", "3", "--repeats", "1", "--no-3d", "--output", str(out),
+                        "--sound-speeds", "0", "auto"]) == 0
+    rows = json.loads(out.read_text())["rows"]
+    assert [r["sound_speed"] for r in rows] == [0.0, "auto"]
+    assert rows[0]["speedup"] == 1.0 and rows[1]["speedup"] > 0

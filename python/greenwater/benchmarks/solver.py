@@ -3,13 +3,14 @@ breakdown of the step (thesis §4.1), for the 2D dam break at about 5k, 20k and 
 Lobovsky case.
 
     greenwater bench solver [--sizes 5000 20000 80000] [--steps 30] [--repeats 3] [--no-3d]
-                            [--preconditioners jacobi amg]
+                            [--preconditioners jacobi amg] [--sound-speeds 0 auto]
 
 Each configuration is run from its initial fill for `--steps` steps after 5 warm-up steps (the first
 steps of a dam break, the flow already moving), `--repeats` times from scratch; the figures are
 medians. Fixed inputs (no randomness), so runs are reproducible; thread count as set (OMP_NUM_THREADS).
-With several preconditioners each configuration runs with each, interleaved repeat by repeat, and
-the speed-up over the first is printed (same machine, same run).
+With several preconditioners (or divergence_damping.sound_speed values) each configuration runs
+with each, interleaved repeat by repeat, and the speed-up over the first is printed (same machine,
+same run).
 """
 
 from __future__ import annotations
@@ -55,6 +56,8 @@ def main(argv=None) -> int:
     p.add_argument("--no-3d", action="store_true", help="skip the 3D Lobovsky case")
     p.add_argument("--preconditioners", nargs="+", default=None, choices=("auto", "jacobi", "amg", "none"),
                    help="pressure_solver.preconditioner values to compare (default: the case's)")
+    p.add_argument("--sound-speeds", nargs="+", default=None,
+                   help="divergence_damping.sound_speed values to compare: m/s, 0 (incompressible) or auto")
     p.add_argument("--output", default="results/bench_solver.json")
     a = p.parse_args(argv)
     rows = []
@@ -68,26 +71,30 @@ def main(argv=None) -> int:
         c = load("lobovsky_3d")
         configs.append(("Lobovsky 3D", c))
     print(f"threads: {gw.num_threads()}; {a.steps} steps after 5 warm-up, median of {a.repeats}")
-    pcs = a.preconditioners or [None]
-    print(f"{'case':16s} {'precond.':>8s} {'points':>8s} {'Mpt-steps/s':>12s} {'wall s/sim s':>13s} {'its':>5s}  "
+    sound = [None] if not a.sound_speeds else [x if x == "auto" else float(x) for x in a.sound_speeds]
+    pcs = [(pc, c_s) for pc in (a.preconditioners or [None]) for c_s in sound]
+    print(f"{'case':16s} {'precond.':>8s} {'c_S':>5s} {'points':>8s} {'Mpt-steps/s':>12s} {'wall s/sim s':>13s} {'its':>5s}  "
           "phases (share of the step)")
     for label, c in configs:
         variants = []
-        for pc in pcs:
+        for pc, c_s in pcs:
             v = copy.deepcopy(c)
             if pc is not None:
                 v.setdefault("pressure_solver", {})["preconditioner"] = pc
+            if c_s is not None:
+                v.setdefault("divergence_damping", {})["sound_speed"] = c_s
             variants.append(v)
         runs = [[] for _ in variants]
         for _ in range(a.repeats):  # interleaved: machine noise falls on every variant alike
             for k, v in enumerate(variants):
                 runs[k].append(_measure(v, a.steps))
         first = None
-        for pc, rs in zip(pcs, runs):
+        for (pc, c_s), rs in zip(pcs, runs):
             med = lambda key: statistics.median(r[key] for r in rs)  # noqa: E731
             phases = {k: statistics.median(r["phases"][k] for r in rs) for k in rs[0]["phases"]}
             total = sum(phases.values()) or 1.0
             row = {"case": label, "preconditioner": pc or c.get("pressure_solver", {}).get("preconditioner", "auto"),
+                   "sound_speed": c_s if c_s is not None else c.get("divergence_damping", {}).get("sound_speed", "auto"),
                    "spacing": c["resolution"]["spacing"], "points": rs[0]["points"],
                    "point_steps_per_second": med("point_steps_per_second"),
                    "wall_s_per_simulated_s": med("wall_s_per_simulated_s"), "iterations": med("iterations"),
@@ -98,7 +105,7 @@ def main(argv=None) -> int:
             share = ", ".join(f"{k} {100 * v:.0f}%" for k, v in
                               sorted(row["phase_share"].items(), key=lambda kv: -kv[1]) if v >= 0.01)
             ratio = f" (x{row['speedup']:.2f})" if len(pcs) > 1 and row is not first else ""
-            print(f"{label:16s} {row['preconditioner']:>8s} {row['points']:8d} "
+            print(f"{label:16s} {row['preconditioner']:>8s} {str(row['sound_speed']):>5s} {row['points']:8d} "
                   f"{row['point_steps_per_second'] / 1e6:12.3f} {row['wall_s_per_simulated_s']:13.1f} "
                   f"{row['iterations']:5.0f}  {share}{ratio}", flush=True)
     out = Path(a.output)
