@@ -81,7 +81,10 @@ divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69),
                                    height (0 without gravity). Interior rows become
                                    lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
                                    pressure builds over a few steps instead of overshooting
-                                   (Lobovsky 2D: impact noise / 4, docs/architecture.md) ["auto"]
+                                   (Lobovsky 2D: impact noise / 6, docs/architecture.md). Keep it
+                                   above ~3 times the fastest flow speed; where the flow is not
+                                   driven by gravity (a body entering still water) set it
+                                   (summary.json: max_speed_over_sound_speed) ["auto"]
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]

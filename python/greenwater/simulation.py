@@ -310,4 +310,8 @@ class Simulation:
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
             "sound_speed": float(self.sound_speed),
+            # the fastest point against c_S: above ~1/3 the pressure lags the flow (a faster flow
+            # than the auto rule assumes, e.g. a body entering still water: set sound_speed)
+            "max_speed_over_sound_speed": (float(np.max(self.log["max_speed"])) / self.sound_speed
+                                           if self.sound_speed > 0 and steps else None),
         }

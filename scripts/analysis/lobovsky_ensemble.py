@@ -54,9 +54,18 @@ def run_once(spacing: float, variant: dict, seed: int) -> dict | None:
     t, p = np.asarray(sim.probes["time"]), np.asarray(sim.probes["p0"])
     stats = compare.pressure_peak_and_impulse(t, p, (0.35, 0.6))
     p2 = np.asarray(sim.probes["p1"])
+    level = 0.25 * _experimental_peak()  # arrival: the first rise through a quarter of it (cases.lobovsky)
     return {"noise": compare.signal_noise(t, p, (0.43, 0.5)), "late": compare.signal_noise(t, p, (0.5, 0.6)),
             "late2": compare.signal_noise(t, p2, (0.5, 0.6)), "index": compare.oscillation_index(t, p, (0.35, 0.6)),
-            "impulse": stats["impulse"], "peak": stats["peak"], "steps": sim.steps, "wall": time.perf_counter() - t0}
+            "impulse": stats["impulse"], "peak": stats["peak"], "steps": sim.steps, "wall": time.perf_counter() - t0,
+            "impact": compare.first_crossing(t, p, level, (0.35, 0.6))}
+
+
+def _experimental_peak() -> float:
+    from greenwater.validation import reference
+
+    te, pe = reference.lobovsky_pressure(1)
+    return compare.pressure_peak_and_impulse(te, pe, (0.35, 0.6))["peak"]
 
 
 def main(argv=None) -> None:
@@ -75,6 +84,7 @@ def main(argv=None) -> None:
                 continue
             runs.append(r)
             print(f"  {name} run {seed}: noise {r['noise']:.0f} Pa, after {r['late']:.0f}, impulse {r['impulse']:.0f} Pa s, "
+                  f"impact {r['impact']:.4f} s, "
                   f"peak {r['peak']:.0f} Pa, {r['steps']} steps, {r['wall']:.0f} s", flush=True)
         if not runs:
             print(f"{name}: every run stopped")
@@ -85,7 +95,8 @@ def main(argv=None) -> None:
               f"{np.median(col['late']):.0f} ({col['late'].min():.0f}-{col['late'].max():.0f}), sensor 2 "
               f"{np.median(col['late2']):.0f}, index {np.median(col['index']):.1f}, "
               f"impulse {np.median(col['impulse']):.0f} Pa s, peak {np.median(col['peak']):.0f} Pa, "
-              f"steps {np.median(col['steps']):.0f}, {np.median(col['wall']):.0f} s a run", flush=True)
+              f"impact {np.nanmedian(col['impact']):.4f} s ({np.nanmin(col['impact']):.4f}-{np.nanmax(col['impact']):.4f}; "
+              f"experiment 0.4276), steps {np.median(col['steps']):.0f}, {np.median(col['wall']):.0f} s a run", flush=True)
 
 
 if __name__ == "__main__":

@@ -313,3 +313,5 @@ def test_sound_speed_reaches_the_solver():
     z = np.asarray(sim.positions)[:, 1]
     assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())))
     assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed
+    sim.step()
+    assert 0 <= sim.summary(1.0, 1)["max_speed_over_sound_speed"] < 0.1  # released from rest
