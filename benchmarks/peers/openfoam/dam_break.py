@@ -421,11 +421,20 @@ def run_step(name: str, cmd: list[str], case: Path, logs: Path) -> dict:
         tail = "".join(log.read_text(errors="replace").splitlines(True)[-30:])
         raise SystemExit(f"{name} failed with exit status {rc} after {wall:.1f} s; "
                          f"last lines of {log}:\n{tail}")
-    rss_kb = None
-    if tlog.exists():
-        m = re.search(r"Maximum resident set size \(kbytes\):\s*(\d+)", tlog.read_text())
-        rss_kb = int(m.group(1)) if m else None
-    return {"wall_s": wall, "peak_rss_kb": rss_kb}
+    return {"wall_s": wall, **read_time_file(tlog)}
+
+
+def read_time_file(tlog: Path) -> dict:
+    """User and system CPU seconds (whole process tree) and peak RSS from /usr/bin/time -v."""
+    if not tlog.exists():
+        return {"user_s": None, "sys_s": None, "peak_rss_kb": None}
+    text = tlog.read_text()
+    def grab(pattern: str, kind=float):
+        m = re.search(pattern, text)
+        return kind(m.group(1)) if m else None
+    return {"user_s": grab(r"User time \(seconds\):\s*([\d.]+)"),
+            "sys_s": grab(r"System time \(seconds\):\s*([\d.]+)"),
+            "peak_rss_kb": grab(r"Maximum resident set size \(kbytes\):\s*(\d+)", int)}
 
 
 def parse_solver_log(log: Path) -> dict:
@@ -550,6 +559,13 @@ def main(argv: list[str] | None = None) -> int:
         rows = post_process(case, nx, ny, a, width, height)
         write_csv(out / "front.csv", rows)
         print(f"[dam_break] wrote {out / 'front.csv'} ({len(rows)} times)")
+        if (out / "run.json").exists():  # add CPU times from the /usr/bin/time logs
+            info = json.loads((out / "run.json").read_text())
+            for name, step in info.get("steps_detail", {}).items():
+                step.update(read_time_file(logs / f"{name}.time"))
+            solver = info["steps_detail"].get("interFoam", {})
+            info["cpu_loop_s"] = (solver["user_s"] or 0.0) + (solver["sys_s"] or 0.0)
+            (out / "run.json").write_text(json.dumps(info, indent=2) + "\n")
         return 0
 
     out.mkdir(parents=True, exist_ok=True)
@@ -604,10 +620,12 @@ def main(argv: list[str] | None = None) -> int:
         "max_courant": solver["max_courant"],
         "wall_setup_s": t_setup, "wall_loop_s": steps["interFoam"]["wall_s"],
         "wall_postprocess_s": t_post,
+        "cpu_loop_s": (steps["interFoam"]["user_s"] or 0.0) + (steps["interFoam"]["sys_s"] or 0.0),
         "interFoam_execution_time_s": solver["execution_time_s"],
         "interFoam_clock_time_s": solver["clock_time_s"],
         "peak_rss_kb": max(peaks) if peaks else None,
         "peak_rss_note": "largest resident set of one process (per MPI rank when ranks > 1), /usr/bin/time -v",
+        "cpu_note": "cpu_loop_s: user + system seconds of the solver's process tree (all ranks), /usr/bin/time -v",
         "steps_detail": steps,
         "written_times": len(rows),
         "host": {"machine": platform.machine(), "cpus": os.cpu_count(), "python": platform.python_version()},
