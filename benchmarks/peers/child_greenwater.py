@@ -81,7 +81,9 @@ def main():
         rec.finish(0.0, 0, pc.error_text(e))
         return
     rec.setup_done(sim.initial_points, {"case": sim.case, "sound_speed": sim.sound_speed,
-                                        "threads": _core.openmp_threads()})
+                                        "threads": _core.openmp_threads(),
+                                        "greenwater_version": getattr(gw, "__version__", None),
+                                        "greenwater_module": os.path.dirname(gw.__file__)})
     sensors = rec.sensors
     want_p = spec["case"] == "lobovsky"
     end = spec["end_time"]

@@ -250,6 +250,19 @@ def run_key(rec: dict) -> tuple:
 
 # ---------------------------------------------------------------------------------------- a run
 
+def repository_commit() -> str | None:
+    """The repository's HEAD, with "+dirty" when tracked files differ from it (the greenwater
+    that runs is the installed build, which may be older or newer: see its parameters)."""
+    try:
+        head = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, timeout=30).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, timeout=30).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return (head + ("+dirty" if dirty else "")) or None
+
+
 def _wait(proc: subprocess.Popen, timeout: float):
     """Waits for the child with os.wait4 (its own rusage: peak memory), killing its process group
     after `timeout` s. Returns (exit status, rusage, timed_out)."""
@@ -302,7 +315,8 @@ def execute(solver: str, case: str, res_label: str, spacing: float, out_dir: Pat
     work.mkdir(parents=True)
     record = {"solver": solver, "label": s["label"], "variant": variant, "case": case, "resolution": res_label,
               "spacing": spacing, "threads": int(THREADS),
-              "started_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"), "work_dir": str(work)}
+              "started_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"), "work_dir": str(work),
+              "repository_commit": repository_commit()}
     if solver == "interfoam":
         return _execute_openfoam(record, c, spacing, work, timeout, nice, log)
     spec = {k: v for k, v in c.items() if k != "resolutions"}
@@ -414,7 +428,7 @@ def _execute_openfoam(record, c, spacing, work, timeout, nice, log) -> dict:
     record["wall_total_s"] = time.perf_counter() - t0
     record["exit_code"] = code
     record["peak_memory_tree_mb"] = ru.ru_maxrss / 1024.0
-    record["peak_memory_mb"] = None  # the solver runs under mpirun: only the tree's figure exists
+    record["peak_memory_mb"] = None  # from run.json below: the largest single process under mpirun
     rows = []
     front = work / "openfoam" / "front.csv"
     if front.exists():
@@ -428,14 +442,14 @@ def _execute_openfoam(record, c, spacing, work, timeout, nice, log) -> dict:
     record["openfoam_run"] = info
     record["particles"] = info.get("cells")
     record["steps"] = info.get("steps")
-    wall_keys = [k for k in info if "wall" in k.lower()]
-    record["setup_wall_s"] = next((info[k] for k in wall_keys if "setup" in k.lower() or "mesh" in k.lower()), None)
-    record["loop_wall_s"] = next((info[k] for k in wall_keys if "loop" in k.lower() or "solver" in k.lower()
-                                  or "run" in k.lower()), None)
+    record["setup_wall_s"] = info.get("wall_setup_s")
+    record["loop_wall_s"] = info.get("wall_loop_s")
+    if info.get("peak_rss_kb"):
+        record["peak_memory_mb"] = info["peak_rss_kb"] / 1024.0  # the largest process (one MPI rank)
     record["time_reached"] = rows[-1]["t"] if rows else 0.0
     record["loop_simulated_s"] = record["time_reached"]
     record["loop_steps"] = record["steps"]
-    record["mean_dt"] = record["time_reached"] / record["steps"] if record["steps"] else None
+    record["mean_dt"] = info.get("mean_dt_s") or (record["time_reached"] / record["steps"] if record["steps"] else None)
     bad = any(not math.isfinite(r.get("x_front_over_a", math.nan)) for r in rows)
     reached = record["time_reached"] >= c["end_time"] * (1 - 1e-3)
     if timed_out:

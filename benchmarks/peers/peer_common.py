@@ -23,6 +23,7 @@ Measures (the same code for every SPH solver, and for greenwater's points):
 
 from __future__ import annotations
 
+import faulthandler
 import json
 import math
 import os
@@ -34,6 +35,7 @@ import traceback
 import numpy as np
 
 START = time.perf_counter()
+faulthandler.enable()  # a segfaulting solver leaves the Python stack in the child's log
 
 
 def load_spec(argv=None) -> dict:
@@ -49,10 +51,19 @@ def peak_memory_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 
+def _plain(o):
+    """NumPy scalars and arrays as plain JSON values."""
+    if isinstance(o, np.generic):
+        return o.item()
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    return str(o)
+
+
 def write_json(path, obj) -> None:
     tmp = f"{path}.tmp"
     with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(obj, f, allow_nan=True)
+        json.dump(obj, f, allow_nan=True, default=_plain)
     os.replace(tmp, path)
 
 
@@ -182,7 +193,7 @@ class Recorder:
             row["unstable"] = True
         if extra:
             row.update({k: _clean(v) for k, v in extra.items()})
-        self._series.write(json.dumps(row) + "\n")
+        self._series.write(json.dumps(row, default=_plain) + "\n")
         self._series.flush()
         while self._next <= t + 1e-12:
             self._next += self.sample_dt
