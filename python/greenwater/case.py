@@ -43,7 +43,9 @@ integration.position               1, 2, or 3 = jerk-corrected, eq. (3.89) [2]
 integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
 integration.time_step.fixed        dt, > 0; required with mode "fixed", refused otherwise
 integration.time_step.cfl          eps_c of eq. (3.86), > 0 [1.8]
-integration.time_step.min_distance Delta_min of eq. (3.100), units of spacing, 0 < x < 1 [0.4]
+integration.time_step.min_distance Delta_min of eq. (3.100), units of spacing, 0 <= x < 1; 0 turns
+                                   the pair bound off (3x fewer steps, impacts resolved too coarsely
+                                   in time) [0.4; docs/decisions/pbd-velocity-and-step.md]
 integration.time_step.wall_pairs   (3.100) also between fluid and boundary points, true | false [false];
                                    true suits confined flows (the cavity), false impacts
 integration.time_step.viscous      explicit viscosity bound dt <= x (1/2)^d Delta^2 / nu, 0 < x <= 1 [0.25]
@@ -55,8 +57,11 @@ resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 
 reordering.iterations              PBD iterations, integer >= 0 [7]
 reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
 reordering.compression             allowed compression factor, > 0 [1.0]
-reordering.take_back               a PBD correction against a point's motion also removes that
-                                   velocity: damps jostling, drags fast thin fronts a little [true]
+reordering.velocity                what the PBD correction dx does to a point's velocity: "keep"
+                                   (nothing), "take_back" (a correction against the motion removes
+                                   that velocity: a drag that grows with resolution) or "projection"
+                                   (u += dx/dt, as position-based fluids: spray, late impacts)
+                                   ["keep"; docs/decisions/pbd-velocity-and-step.md]
 reordering.two_sided               the density constraint also corrects expansion (points pulled
                                    together) where no free surface is within h: quiets a still
                                    tank, slows a dam-break front (measured) [false]
@@ -73,7 +78,10 @@ divergence_damping.lambda_b        eq. (3.75), >= 0 [0.25]; the wall-normal acce
 divergence_damping.wall_layers     no (3.65) source within this distance of a wall, units of spacing,
                                    >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
-                                   away from the free surface (closes voids in confined flows), >= 0 [0]
+                                   away from the free surface, >= 0, or "auto": 0.05 for a confined
+                                   flow (free_surface.detect false: the term closes voids, without
+                                   it the cavity's cloud collapses), 0 with a free surface (there
+                                   it stirs still water: 1.7 % of sqrt(g H) in the 3D tank) ["auto"]
 divergence_damping.lambda_v        eq. (3.74), the wall-normal velocity feedback at the rate
                                    lambda_v / dt, 0 <= x <= 1 [0]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
@@ -140,9 +148,9 @@ CASE_DEFAULTS = {
                               "max": None, "initial": None, "viscous": 0.25},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
-    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "take_back": True, "two_sided": False},
+    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "velocity": "keep", "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": 0.0, "lambda_v": 0.0,
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto", "lambda_v": 0.0,
                            "sound_speed": "auto"},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
@@ -159,6 +167,7 @@ _UNSUPPORTED = {
     "tank": "open boundaries are not supported yet; remove the field",
     "velocity": "moving patches are not supported yet (planned with moving bodies); remove the field",
     "oscillation": "moving patches are not supported yet (planned with moving bodies); remove the field",
+    "take_back": 'replaced by reordering.velocity: "keep" (the default), "take_back" (what true meant) or "projection"',
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
              "free_surface", "divergence_damping", "output")
@@ -276,6 +285,14 @@ class _Validator:
             self.error(path, f"must be {limits}, got {x:g}")
             return None
         return x
+
+    def number_or_auto(self, path, x):
+        if x == "auto":
+            return x
+        if isinstance(x, str):
+            self.error(path, f'expected a number >= 0 or "auto", got {_show(x)}')
+            return None
+        return self.number(path, x, ge=0)
 
     def sound_speed(self, path, x):
         if x == "auto":
@@ -412,9 +429,9 @@ class _Validator:
             "iterations": lambda p, x: self.number(p, x, ge=0, integer=True),
             "radius": lambda p, x: self.number(p, x, gt=1, unit="units of spacing"),
             "compression": lambda p, x: self.number(p, x, gt=0),
-            "take_back": lambda p, x: self.boolean(p, x),
+            "velocity": lambda p, x: self.choice(p, x, ("keep", "take_back", "projection")),
             "two_sided": lambda p, x: self.boolean(p, x),
-        })
+        }, unsupported=("take_back",))
         case["free_surface"], _ = self.section("free_surface", raw.get("free_surface", {}), {
             "detect": lambda p, x: self.boolean(p, x),
             "threshold": lambda p, x: self.number(p, x, gt=0, lt=1),
@@ -425,7 +442,7 @@ class _Validator:
             "c_min": lambda p, x: self.number(p, x, ge=0, unit="m/s"),
             "lambda_b": lambda p, x: self.number(p, x, ge=0),
             "wall_layers": lambda p, x: self.number(p, x, ge=0, unit="units of spacing"),
-            "density_source": lambda p, x: self.number(p, x, ge=0),
+            "density_source": lambda p, x: self.number_or_auto(p, x),
             "lambda_v": lambda p, x: self.number(p, x, ge=0, le=1),
             "sound_speed": self.sound_speed,
         })
@@ -506,7 +523,7 @@ class _Validator:
             "mode": lambda p, x: self.choice(p, x, ("adaptive", "fixed")),
             "fixed": lambda p, x: self.number(p, x, gt=0, unit="s"),
             "cfl": lambda p, x: self.number(p, x, gt=0),
-            "min_distance": lambda p, x: self.number(p, x, gt=0, lt=1, unit="units of spacing"),
+            "min_distance": lambda p, x: self.number(p, x, ge=0, lt=1, unit="units of spacing"),
             "wall_pairs": lambda p, x: self.boolean(p, x),
             "viscous": lambda p, x: self.number(p, x, gt=0, le=1),
             "max": lambda p, x: self.optional_positive(p, x, "s"),

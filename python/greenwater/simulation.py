@@ -26,7 +26,7 @@ from greenwater.geometry import build_patch, flood_fill, world_bounds
 #: Point kinds written to the ``kind`` output field (thesis table 2.1, §3.5).
 KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "free_surface"}
 
-_LOG_FIELDS = ("time", "dt", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
+_LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
                "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
 
 
@@ -45,16 +45,27 @@ def solver_settings(case: dict) -> dict:
         preconditioner=ps["preconditioner"], positive_stencil=ps["positive_stencil"],
         lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
         lambda_b=case["divergence_damping"]["lambda_b"], wall_damping_layers=case["divergence_damping"]["wall_layers"],
-        density_source=case["divergence_damping"]["density_source"],
+        density_source=density_source(case),
         lambda_b_velocity=case["divergence_damping"]["lambda_v"],
         **({} if case["divergence_damping"]["sound_speed"] == "auto" else {"sound_speed": case["divergence_damping"]["sound_speed"]}),
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
-        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_take_back=pbd["take_back"],
+        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_velocity=("keep", "take_back", "projection").index(pbd["velocity"]),
         pbd_two_sided=pbd["two_sided"],
     )
     if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
         s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
     return s
+
+
+def density_source(case: dict) -> float:
+    """divergence_damping.density_source "auto": 0.05 for a confined flow (no free surface), 0
+    otherwise. Measured (docs/decisions/pbd-velocity-and-step.md): the 20^2 cavity's cloud
+    collapses by t = 4 s without the term, and with it the 3D still-water tank jostles at 1.7 %
+    of sqrt(g H) (0.01 % without)."""
+    k = case["divergence_damping"]["density_source"]
+    if k == "auto":
+        return 0.0 if case["free_surface"]["detect"] else 0.05
+    return float(k)
 
 
 def auto_sound_speed(points, gravity) -> float:

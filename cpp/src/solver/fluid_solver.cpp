@@ -129,8 +129,9 @@ FluidSolver<Dim, Real>::~FluidSolver() = default;
 /// point starting from rest moves at most Delta/20 in its first step), growth by at most
 /// max_growth per step, and the user's maximum.
 template <int Dim, class Real>
-Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
+Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb, std::string& why) const {
   const SolverSettings& st = settings_;
+  why = "fixed";
   if (st.fixed_time_step) return Real(st.time_step);
   const Index n = n_fluid_;
   const VecT* x = cloud_.position.data();
@@ -140,13 +141,17 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
   const double dmin2 = std::pow(st.min_distance * double(delta_), 2);
   const double d = double(delta_);
   const bool wall_pairs = st.time_step_wall_pairs;
+  const bool pair_bound = st.min_distance > 0;
   std::vector<double> limit(static_cast<std::size_t>(n));
+  std::vector<std::uint8_t> by_pair(static_cast<std::size_t>(n), 0);
   double* lim = limit.data();
+  std::uint8_t* bp = by_pair.data();
   parallel_for(backend::OpenMP{}, n, [=](Index i) {
     double best = std::numeric_limits<double>::infinity();
     const double ui = double(u[i].norm());
     if (ui > 0) best = st.cfl * d / ui;  // (3.86)
-    for (Index k = off[i]; k < off[i + 1]; ++k) {
+    bp[i] = 0;
+    for (Index k = off[i]; pair_bound && k < off[i + 1]; ++k) {
       const Index j = idx[k];
       if (!wall_pairs && j >= n) continue;
       const Eigen::Matrix<double, Dim, 1> xij = (x[i] - x[j]).template cast<double>();
@@ -156,25 +161,44 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb) const {
       const double disc = xu * xu + uu * (dmin2 - xx);        // (3.100)
       if (disc < 0) continue;                                 // they pass each other farther than Delta_min
       const double t = (-std::sqrt(disc) - xu) / uu;          // the smaller positive root
-      if (t > 0 && t < best) best = t;
+      if (t > 0 && t < best) {
+        best = t;
+        bp[i] = 1;
+      }
     }
     lim[i] = best;
   });
   double dt = std::numeric_limits<double>::infinity();
-  for (double v : limit) dt = std::min(dt, v);
+  for (Index i = 0; i < n; ++i)
+    if (limit[i] < dt) {
+      dt = limit[i];
+      why = by_pair[i] ? "pairs" : "cfl";
+    }
+  auto cap = [&](double bound, const char* name) {
+    if (bound < dt) {
+      dt = bound;
+      why = name;
+    }
+  };
   // The pairwise limit may cut the step to at most 1/20 of the global CFL step: at an impact two
   // points pressed to just above Delta_min would otherwise drive dt to zero (measured: the
   // Lobovsky runs stalled at dt ~ 1e-18 s); the PBD keeps such pairs apart.
   double umax = 0;
   for (Index i = 0; i < n; ++i) umax = std::max(umax, double(u[i].norm()));
-  if (umax > 0) dt = std::max(dt, 0.05 * st.cfl * d / umax);
-  if (st.viscosity > 0) dt = std::min(dt, st.viscous_safety * std::pow(0.5, Dim) * d * d / st.viscosity);
+  if (umax > 0 && dt < st.pair_floor * st.cfl * d / umax) {
+    dt = st.pair_floor * st.cfl * d / umax;
+    why = "pair_floor";
+  }
+  if (st.viscosity > 0) cap(st.viscous_safety * std::pow(0.5, Dim) * d * d / st.viscosity, "viscous");
   double amax = double(gravity_.norm());
   for (Index i = 0; i < n; ++i) amax = std::max(amax, double(cloud_.acceleration[i].norm()));
-  if (amax > 0) dt = std::min(dt, std::sqrt(0.1 * d / amax));
-  if (steps_ == 0 && st.initial_time_step > 0) dt = st.initial_time_step;
-  if (dt_previous_ > 0) dt = std::min(dt, st.max_growth * dt_previous_);
-  dt = std::min(dt, st.max_time_step);
+  if (amax > 0) cap(std::sqrt(0.1 * d / amax), "acceleration");
+  if (steps_ == 0 && st.initial_time_step > 0) {
+    dt = st.initial_time_step;
+    why = "initial";
+  }
+  if (dt_previous_ > 0) cap(st.max_growth * dt_previous_, "growth");
+  cap(st.max_time_step, "max");
   if (!std::isfinite(dt) || dt <= 0) dt = 0.1 * d;  // nothing moves and nothing accelerates
   return Real(dt);
 }
@@ -222,7 +246,11 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   for (Index i = 0; i < nf; ++i) cloud_.kind[i] = free_surface_[i] ? PointKind::free_surface : PointKind::fluid;
   timer.lap(Phase::free_surface);
 
-  const Real dt = Real(std::min(double(choose_time_step(ops->neighbours())), max_dt));
+  Real dt = choose_time_step(ops->neighbours(), rep.dt_limit);
+  if (double(dt) > max_dt) {
+    dt = Real(max_dt);
+    rep.dt_limit = "end";
+  }
 
   // ---- steps 8-9: viscous term, divergence, PPE right-hand side ----
   std::vector<VecT> lap_u(static_cast<std::size_t>(n), VecT::Zero());
@@ -614,20 +642,22 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
         }
         cloud_.velocity[i] += std::max(phi, Real(0)) * du;
       }
-      // pbd_take_back: a correction against the point's motion also takes back the velocity that
-      // motion needed (as position-based fluids set v = dx/dt), at most down to rest, so a point
-      // held in place against a corner does not keep a velocity it never realises; corrections
-      // along or across the motion leave the velocity alone (no energy is added). On by default:
-      // measured, it damps the still-water tank's jostling (largest speed 1.7 % of sqrt(g H)
-      // instead of 4-16 %) and keeps the 2D dam-break front within 0.15 a of the experiments
-      // (0.35-0.54 a without), but it drags a thin front (Lobovsky 2D, Delta = 10 mm: the front at
-      // t = 0.3 s at x = 1.14 m instead of 1.48 m) and stops a lid-driven cavity (off there).
+      // The velocity after the correction (settings.pbd_velocity). keep, the default: the PBD moves
+      // points, the momentum is the pressure equation's. take_back: a correction against the
+      // motion removes that velocity, down to rest; it only ever removes, so the zero-mean PBD
+      // jitter becomes a drag that grows with resolution (a dam-break front 0.6 a behind at
+      // T = 2.8). projection: u += dx / dt (position-based fluids); it turns the jitter into
+      // spray and delays a thin front's impact (docs/decisions/pbd-velocity-and-step.md).
       VecT& u = cloud_.velocity[i];
-      const Real speed = u.norm();
-      if (st.pbd_take_back && speed > Real(0)) {
-        const VecT e = u / speed;
-        const Real back = shift.dot(e) / dt;
-        if (back < Real(0)) u += std::max(back, -speed) * e;
+      if (st.pbd_velocity == PbdVelocity::projection) {
+        u += shift / dt;
+      } else if (st.pbd_velocity == PbdVelocity::take_back) {
+        const Real speed = u.norm();
+        if (speed > Real(0)) {
+          const VecT e = u / speed;
+          const Real back = shift.dot(e) / dt;
+          if (back < Real(0)) u += std::max(back, -speed) * e;
+        }
       }
     }
   }

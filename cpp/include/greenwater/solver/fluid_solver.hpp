@@ -40,6 +40,7 @@ struct StepReport {
   double kinetic_energy = 0;
   double max_speed = 0;
   double max_divergence = 0;
+  std::string dt_limit;   // which bound set the step: cfl, pairs, pair_floor, viscous, acceleration, growth, max, initial, fixed, end
 };
 
 /// Phases of the step, in order.
@@ -99,7 +100,7 @@ class FluidSolver {
  private:
   void generate_boundary_points();
   void detect_free_surface(Operators<Dim, Real>& ops);
-  Real choose_time_step(const NeighbourLists& nbrs) const;
+  Real choose_time_step(const NeighbourLists& nbrs, std::string& limit) const;
   void enforce_walls(const std::vector<VecT>& displacement_reference);
   Index remove_outside();
 

@@ -11,6 +11,12 @@ namespace gw {
 /// Velocity update of table 3.1.
 enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
 
+/// What the PBD correction dx (§3.8.3) does to a point's velocity.
+/// keep: nothing (the correction moves points, not momentum); take_back: a correction against the
+/// motion removes that velocity, down to rest (biased: it drags the flow, measured in
+/// docs/decisions/pbd-velocity-and-step.md); projection: u += dx / dt, as position-based fluids.
+enum class PbdVelocity { keep = 0, take_back = 1, projection = 2 };
+
 struct SolverSettings {
   // ---- fluid and discretisation ----
   double spacing = 0;               // Delta
@@ -27,13 +33,17 @@ struct SolverSettings {
   bool fixed_time_step = false;
   double time_step = 0;             // the fixed step, s
   double cfl = 1.8;                 // eps_c of (3.86)
-  double min_distance = 0.4;        // Delta_min / Delta of (3.100)
+  // Delta_min / Delta of (3.100); 0 turns the pair bound off. Without it a 2D dam break takes 119
+  // steps instead of 397 with the same front, but an impact is resolved too coarsely in time (the
+  // Lobovsky 2D pressure rise 15-45 ms late at 10 mm; docs/decisions/pbd-velocity-and-step.md).
+  double min_distance = 0.4;
   // (3.100) also between a fluid point and the boundary points (its own projection included).
   // Off: a point's approach to a wall is stopped by the wall clearance (enforce_walls), not by the
   // step, and at an impact the step collapsed to the time to cover the last (clearance -
   // Delta_min). Measured (Lobovsky 2D, 5 mm, 2 x 10 runs, docs/architecture.md, session 9): off,
   // impact noise 193 / 199 Pa against 259 / 396, the same impulse, 10-14 % fewer steps.
   bool time_step_wall_pairs = false;
+  double pair_floor = 0.05;         // the pair bound cuts dt to no less than this fraction of the CFL step
   double viscous_safety = 0.25;     // dt <= viscous_safety (1/2)^d Delta^2 / nu (explicit viscosity)
   double max_time_step = std::numeric_limits<double>::infinity();
   double initial_time_step = 0;     // 0: from the acceleration bound
@@ -105,7 +115,7 @@ struct SolverSettings {
   double pbd_radius = 1.6;          // h_P / Delta
   double compression = 1.0;
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
-  bool pbd_take_back = true;        // a correction against the motion takes back velocity (fluid_solver.cpp)
+  PbdVelocity pbd_velocity = PbdVelocity::keep;  // what the correction does to the velocity (fluid_solver.cpp)
   bool pbd_two_sided = false;       // points with no free surface within h: expansion corrected too
   bool pbd_velocity_update = false;  // carry velocities to the corrected positions (Taylor (3.5)); off: see fluid_solver.cpp
 
