@@ -78,10 +78,10 @@ divergence_damping.lambda_b        eq. (3.75), >= 0 [0.25]; the wall-normal acce
 divergence_damping.wall_layers     no (3.65) source within this distance of a wall, units of spacing,
                                    >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
-                                   away from the free surface, >= 0, or "auto": 0.05 for a confined
-                                   flow (free_surface.detect false: the term closes voids, without
-                                   it the cavity's cloud collapses), 0 with a free surface (there
-                                   it stirs still water: 1.7 % of sqrt(g H) in the 3D tank) ["auto"]
+                                   away from the free surface (what the PBD leaves of a compression),
+                                   >= 0, or "auto": 0.02 with a free surface, 0.05 for a confined
+                                   flow (free_surface.detect false) ["auto";
+                                   docs/decisions/pbd-velocity-and-step.md]
 divergence_damping.lambda_v        eq. (3.74), the wall-normal velocity feedback at the rate
                                    lambda_v / dt, 0 <= x <= 1 [0]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0

@@ -58,13 +58,15 @@ def solver_settings(case: dict) -> dict:
 
 
 def density_source(case: dict) -> float:
-    """divergence_damping.density_source "auto": 0.05 for a confined flow (no free surface), 0
-    otherwise. Measured (docs/decisions/pbd-velocity-and-step.md): the 20^2 cavity's cloud
-    collapses by t = 4 s without the term, and with it the 3D still-water tank jostles at 1.7 %
-    of sqrt(g H) (0.01 % without)."""
+    """divergence_damping.density_source "auto": 0.02 with a free surface, 0.05 for a confined flow.
+    Measured (docs/decisions/pbd-velocity-and-step.md): without the term the PBD leaves a falling
+    column compressed by 4-5 % (the 2D dam break's residual height 0.07 a low at every resolution);
+    0.02 holds the volume within 0.2 % and the front and height within 0.03 a of the converged
+    references, where 0.05 stirs the 3D still-water tank (1.7 % of sqrt(g H)); the confined
+    cavity's cloud collapses without the term and is closest to Ghia's profiles at 0.05."""
     k = case["divergence_damping"]["density_source"]
     if k == "auto":
-        return 0.0 if case["free_surface"]["detect"] else 0.05
+        return 0.02 if case["free_surface"]["detect"] else 0.05
     return float(k)
 
 

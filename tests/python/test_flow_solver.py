@@ -48,11 +48,18 @@ def test_still_water_3d_hydrostatic(tmp_path):
 
 
 def test_dam_break_surge_front(tmp_path):
-    recs = cases.dam_break(tmp_path, ratios=(10, 20))
-    # the front within 0.3 a (rms) of both experiments up to T = 3 at these coarse levels (measured
-    # 0.09-0.23; the experiments differ from each other by 0.1-0.2 a)
-    assert all(r["rms_Z_martin_moyce"] < 0.3 and r["rms_Z_koshizuka_oka"] < 0.3 for r in recs)
+    coarse, fine = cases.dam_break(tmp_path, ratios=(10, 20))
+    # Against the converged interFoam front and residual height (320^2 cells, T = 0.4-2.8,
+    # cases/dam_break_2d/reference/README.md): measured at a/Delta = 20 (800 points) 0.061 and
+    # 0.038. The bounds fail for a solver that drags the flow: with the PBD velocity take-back
+    # (reordering.velocity "take_back", no density source) the same run is 0.28 and 0.32 off.
+    assert fine["rms_Z_converged"] < 0.08 and fine["rms_H_converged"] < 0.06
+    assert fine["rms_Z_converged"] < coarse["rms_Z_converged"]  # measured 0.151 at a/Delta = 10
+    # The experiments' gates delay their fronts: the converged front itself is 0.30 (Martin &
+    # Moyce) and 0.32 (Koshizuka & Oka) rms off them up to T = 3, this run 0.23 and 0.28.
+    assert fine["rms_Z_martin_moyce"] < 0.35 and fine["rms_Z_koshizuka_oka"] < 0.35
     assert (tmp_path / "dam_break_2d_surge_front.png").exists()
+    assert (tmp_path / "dam_break_2d_residual_height.png").exists()
 
 
 def test_amg_preconditioner_gives_the_jacobi_pressure_in_fewer_iterations():
@@ -73,17 +80,16 @@ def test_amg_preconditioner_gives_the_jacobi_pressure_in_fewer_iterations():
 
 
 def test_lobovsky_2d_coarse_impact(tmp_path):
-    # Delta = 10 mm (1800 points, 4 s). The flow is chaotic at impact, so single runs scatter: the
+    # Delta = 10 mm (1800 points, 5 s). The flow is chaotic at impact, so single runs scatter: the
     # bounds hold over the 10-run ensemble (scripts/analysis/lobovsky_ensemble.py --spacing 0.01,
-    # runs differing by 1e-4 m/s of initial velocity noise). With the quasi-compressible rows
-    # (divergence_damping.sound_speed "auto", 10.3 m/s here): impact noise (rms off a 2 ms running
-    # mean) 22 Pa (14-34), oscillation index 1.2, impulse 485 Pa s (647), peak 4.4 kPa (9.0).
-    # Incompressible (sound_speed 0): 172 Pa (133-277), index 4.6, so the noise and index bounds
-    # below fail without the relaxation; the thesis's lambda_B = 1 flips the signal every step
-    # (728 Pa, index 12). Arrival (the first rise through a quarter of the experimental peak):
-    # 0.4468 s (0.4413-0.4510) against 0.4276 s. At 10 mm the relaxed pressure rises more slowly
-    # than the incompressible one (0.432-0.437 s); at 5 / 2.5 mm the front arrives before the
-    # experiment's (0.423 / 0.415 s), whose gate is lifted rather than removed at once.
+    # runs differing by 1e-4 m/s of initial velocity noise). With the defaults: impact noise (rms
+    # off a 2 ms running mean) 27 Pa (18-39), oscillation index 1.3, impulse 498 Pa s (647), peak
+    # 4.2 kPa (9.0), arrival 0.4407 s (0.4378-0.4450). With the PBD velocity take-back the PBD
+    # stops the front instead of the pressure: impulse 8 Pa s, no impact. Without the
+    # quasi-compressible rows (divergence_damping.sound_speed 0) the noise and index bounds fail
+    # (172 Pa, index 4.6), and with the thesis's lambda_B = 1 the signal flips every step (728 Pa,
+    # index 12). Arrival is the first rise through a quarter of the experimental peak (0.4276 s);
+    # the experiment's gate is lifted rather than removed at once.
     rec = cases.lobovsky(tmp_path, 2, spacing=0.01, until=0.6)
     assert abs(rec["sensor1_t_impact_s"] - rec["sensor1_t_impact_experiment_s"]) < 0.03
     assert 0.4 < rec["sensor1_peak_Pa"] / rec["sensor1_peak_experiment_Pa"] < 2.0

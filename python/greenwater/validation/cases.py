@@ -102,38 +102,101 @@ def _surge_front(sim, a: float):
     return (x[near, 0].max() + 0.5 * sim.spacing) / a
 
 
-def dam_break(out: Path, ratios=(20, 40), t_end: float = 0.26) -> list:
-    """2D dam break (a = 0.146 m): surge front Z = x/a against T = t sqrt(2 g / a) up to T = 3, against
-    Martin & Moyce (1952) and Koshizuka & Oka (1996), at the given resolutions a / Delta."""
+def _residual_height(sim, a: float):
+    x = sim.positions
+    wall = x[:, 0] < 0.05 * a
+    return (x[wall, 1].max() + 0.5 * sim.spacing) / a if wall.any() else math.nan
+
+
+#: The converged numerical references of the dam break (cases/dam_break_2d/reference/README.md):
+#: non-dimensional front and residual height of the a x 2a column, valid for T <= 2.8, before the
+#: front meets the far wall (the tank's height and a do not enter until then).
+CONVERGED = {"interFoam": "interfoam_a1m_80.csv", "greenwater": "greenwater_a1m_200.csv"}
+CONVERGED_RANGE = (0.4, 2.8)
+
+
+def converged_reference(which: str = "interFoam") -> dict:
+    """{"T", "front", "height"} of one converged dam-break reference (see CONVERGED)."""
+    path = _repo() / "cases" / "dam_break_2d" / "reference" / CONVERGED[which]
+    data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    return {"T": np.asarray(data["T"], float), "front": np.asarray(data["x_front_over_a"], float),
+            "height": np.asarray(data["height_over_a"], float)}
+
+
+def converged_error(T, values, which: str = "interFoam", quantity: str = "front") -> float:
+    """RMS of a simulated series off a converged reference over CONVERGED_RANGE, at the reference's
+    times (the simulation linearly interpolated)."""
+    ref = converged_reference(which)
+    T = np.asarray(T, float)
+    lo, hi = CONVERGED_RANGE
+    sel = (ref["T"] >= max(lo, T.min())) & (ref["T"] <= min(hi, T.max())) & np.isfinite(ref[quantity])
+    if not sel.any():
+        return math.nan
+    e = np.interp(ref["T"][sel], T, np.asarray(values, float)) - ref[quantity][sel]
+    return float(np.sqrt(np.nanmean(e ** 2)))
+
+
+def _merge(case: dict, overrides: dict | None) -> dict:
+    """``case`` with the nested fields of ``overrides`` replaced (other settings left alone)."""
+    out = copy.deepcopy(case)
+    for k, v in (overrides or {}).items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = _merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def dam_break(out: Path, ratios=(20, 40), t_end: float = 0.26, overrides: dict | None = None) -> list:
+    """2D dam break (a = 0.146 m): surge front Z = x/a and residual height H = h/a against
+    T = t sqrt(2 g / a), at the given resolutions a / Delta, against the converged numerical
+    references (interFoam at 320^2 cells and greenwater at 80 000 points, T = 0.4-2.8) and the
+    experiments of Martin & Moyce (1952) and Koshizuka & Oka (1996) up to T = 3. ``overrides``:
+    case fields to change (e.g. {"reordering": {"velocity": "take_back"}})."""
     from greenwater.validation import compare, reference as ref
 
-    case = load("dam_break_2d")
+    case = _merge(load("dam_break_2d"), overrides)
     a = 0.146
     Tm, Zm = ref.martin_moyce_surge_front()
     Tk, Zk = ref.koshizuka_oka_surge_front()
-    series, records, costs = [], [], []
+    conv = converged_reference("interFoam")
+    series, heights, records, costs = [], [], [], []
     for r in ratios:
         c = copy.deepcopy(case)
         c["resolution"]["spacing"] = a / r
         sim = _simulation(c, f"dam_break_2d_a{r}")
-        T, Z = [], []
+        T, Z, H = [], [], []
 
         def sample(s, row):
             T.append(s.time * math.sqrt(2 * G / a))
             Z.append(_surge_front(s, a))
+            H.append(_residual_height(s, a))
 
         t0 = time.perf_counter()
         sim.run(until=t_end, output=out / f"dam_break_2d_a{r}", progress=False, callback=sample)
         wall = time.perf_counter() - t0
-        T, Z = np.asarray(T), np.asarray(Z)
+        T, Z, H = np.asarray(T), np.asarray(Z), np.asarray(H)
         em = compare.surge_front_error(T, Z, Tm, Zm)
         ek = compare.surge_front_error(T, Z, Tk, Zk)
+        ez = converged_error(T, Z, "interFoam", "front")
+        eh = converged_error(T, H, "interFoam", "height")
         series.append((f"greenwater a/Δ = {r} ({sim.initial_points} points)", T, Z))
-        records.append(_figures(f"dam break 2D a/Δ={r}", sim, wall, rms_Z_martin_moyce=em["rms"],
-                                max_Z_martin_moyce=em["max_abs"], rms_Z_koshizuka_oka=ek["rms"]))
+        heights.append((f"greenwater a/Δ = {r}", T, H))
+        records.append(_figures(f"dam break 2D a/Δ={r}", sim, wall, rms_Z_converged=ez, rms_H_converged=eh,
+                                rms_Z_martin_moyce=em["rms"], max_Z_martin_moyce=em["max_abs"],
+                                rms_Z_koshizuka_oka=ek["rms"]))
+        costs.append(("surge front vs converged (interFoam 320²)", wall, ez))
         costs.append(("surge front vs Martin & Moyce", wall, em["rms"]))
-        np.savetxt(out / f"dam_break_2d_a{r}" / "surge_front.csv", np.c_[T, Z], delimiter=",", header="T,Z", comments="")
+        np.savetxt(out / f"dam_break_2d_a{r}" / "surge_front.csv", np.c_[T, Z, H], delimiter=",", header="T,Z,H",
+                   comments="")
+    keep = conv["T"] <= 3.0
+    series.append(("converged: interFoam 320² cells", conv["T"][keep], conv["front"][keep]))
+    heights.append(("converged: interFoam 320² cells", conv["T"][keep], conv["height"][keep]))
     compare.plot_surge_front(series, out / "dam_break_2d_surge_front.png")
+    from greenwater.validation.compare import plot_time_series
+
+    plot_time_series(heights, out / "dam_break_2d_residual_height.png", ylabel="H = h/a",
+                     title="Dam break: residual height at the left wall", xlabel="T = t sqrt(2g/a)")
     compare.plot_error_vs_cost(costs, out / "dam_break_2d_error_vs_cost.png", ylabel="rms error of Z = x/a")
     return records
 
