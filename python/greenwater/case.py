@@ -33,11 +33,12 @@ pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
                                    multigrid; auto: amg for clouds with a free surface of 10k+
                                    points in 2D, 50k+ in 3D, jacobi otherwise (docs/architecture.md)
-pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "none" | "all" |
-                                   "next_to_dirichlet" ["none"]; the clamp breaks the rows'
-                                   exactness for linear fields next to walls (hydrostatic pressure
-                                   1.8 % (2D) / 5.5 % (3D) off in the still-water tanks), "all" suits
-                                   confined flows (the cavity)
+pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "auto" | "none" |
+                                   "all" | "next_to_dirichlet" ["auto": "all" for a confined flow
+                                   (free_surface.detect false; the 50^2 cavity's v profile 0.068 rms
+                                   off Ghia against 0.087), "none" with a free surface (the clamp
+                                   breaks the rows' exactness for linear fields next to walls:
+                                   hydrostatic pressure 1.8 % (2D) / 5.5 % (3D) off in still water)]
 integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [2]
 integration.position               1, 2, or 3 = jerk-corrected, eq. (3.89) [2]
 integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
@@ -142,7 +143,7 @@ CASE_DEFAULTS = {
     "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
          "gravity": "gravity", "end_time": None},
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
-    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "auto", "positive_stencil": "none"},
+    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "auto", "positive_stencil": "auto"},
     "integration": {"velocity": 2, "position": 2},
     "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False,
                               "max": None, "initial": None, "viscous": 0.25},
@@ -418,7 +419,7 @@ class _Validator:
             "max_iterations": lambda p, x: self.number(p, x, ge=1, integer=True),
             "max_error": lambda p, x: self.number(p, x, gt=0, lt=1),
             "preconditioner": lambda p, x: self.choice(p, x, ("auto", "jacobi", "amg", "none")),
-            "positive_stencil": lambda p, x: self.choice(p, x, ("none", "all", "next_to_dirichlet")),
+            "positive_stencil": lambda p, x: self.choice(p, x, ("auto", "none", "all", "next_to_dirichlet")),
         })
         case["integration"] = self.integration(raw.get("integration", {}))
         case["resolution"], _ = self.section("resolution", raw.get("resolution", {}), {

@@ -42,7 +42,7 @@ def solver_settings(case: dict) -> dict:
         min_distance=ts["min_distance"], time_step_wall_pairs=ts["wall_pairs"], viscous_safety=ts["viscous"], max_time_step=ts["max"] if ts["max"] else math.inf,
         initial_time_step=ts["initial"] or 0.0,
         solver=ps["solver"], max_iterations=ps["max_iterations"], max_error=ps["max_error"],
-        preconditioner=ps["preconditioner"], positive_stencil=ps["positive_stencil"],
+        preconditioner=ps["preconditioner"], positive_stencil=positive_stencil(case),
         lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
         lambda_b=case["divergence_damping"]["lambda_b"], wall_damping_layers=case["divergence_damping"]["wall_layers"],
         density_source=density_source(case),
@@ -55,6 +55,14 @@ def solver_settings(case: dict) -> dict:
     if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
         s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
     return s
+
+
+def positive_stencil(case: dict) -> str:
+    """pressure_solver.positive_stencil "auto": "all" for a confined flow, "none" with a free surface."""
+    v = case["pressure_solver"]["positive_stencil"]
+    if v == "auto":
+        return "none" if case["free_surface"]["detect"] else "all"
+    return v
 
 
 def density_source(case: dict) -> float:

@@ -69,7 +69,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["fluid"] == {"density": 1000.0, "viscosity": 1e-6, "flood_points": [[0.5, 0.2]],
                           "initial_velocity": [0.0, 0.0]}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
-                                    "preconditioner": "auto", "positive_stencil": "none"}
+                                    "preconditioner": "auto", "positive_stencil": "auto"}
     assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
         "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
