@@ -54,7 +54,7 @@ SolverSettings settings_of(const py::dict& d) {
                                 "max_error", "preconditioner", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
                                 "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_blend", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
-                                "pbd_relaxation", "pbd_velocity_update", "pbd_velocity", "viscous_safety", "lambda_b_velocity", "density_source", "sound_speed", "wall_damping_layers", "wall_damping_ramp", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "pair_floor", "domain_lo", "domain_hi"};
+                                "pbd_relaxation", "pbd_velocity_update", "pbd_velocity", "viscous_safety", "lambda_b_velocity", "density_source", "sound_speed", "wall_damping_layers", "wall_damping_ramp", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
   for (auto item : d) {
     const std::string k = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
@@ -75,7 +75,6 @@ SolverSettings settings_of(const py::dict& d) {
   s.time_step = get(d, "time_step", s.time_step);
   s.cfl = get(d, "cfl", s.cfl);
   s.min_distance = get(d, "min_distance", s.min_distance);
-  s.pair_floor = get(d, "pair_floor", s.pair_floor);
   s.max_time_step = get(d, "max_time_step", s.max_time_step);
   s.initial_time_step = get(d, "initial_time_step", s.initial_time_step);
   s.max_growth = get(d, "max_growth", s.max_growth);

@@ -185,8 +185,8 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb, std::str
   // Lobovsky runs stalled at dt ~ 1e-18 s); the PBD keeps such pairs apart.
   double umax = 0;
   for (Index i = 0; i < n; ++i) umax = std::max(umax, double(u[i].norm()));
-  if (umax > 0 && dt < st.pair_floor * st.cfl * d / umax) {
-    dt = st.pair_floor * st.cfl * d / umax;
+  if (umax > 0 && dt < 0.05 * st.cfl * d / umax) {
+    dt = 0.05 * st.cfl * d / umax;
     why = "pair_floor";
   }
   if (st.viscosity > 0) cap(st.viscous_safety * std::pow(0.5, Dim) * d * d / st.viscosity, "viscous");

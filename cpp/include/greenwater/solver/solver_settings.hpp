@@ -43,7 +43,6 @@ struct SolverSettings {
   // Delta_min). Measured (Lobovsky 2D, 5 mm, 2 x 10 runs, docs/architecture.md, session 9): off,
   // impact noise 193 / 199 Pa against 259 / 396, the same impulse, 10-14 % fewer steps.
   bool time_step_wall_pairs = false;
-  double pair_floor = 0.05;         // the pair bound cuts dt to no less than this fraction of the CFL step
   double viscous_safety = 0.25;     // dt <= viscous_safety (1/2)^d Delta^2 / nu (explicit viscosity)
   double max_time_step = std::numeric_limits<double>::infinity();
   double initial_time_step = 0;     // 0: from the acceleration bound
