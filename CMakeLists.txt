@@ -39,10 +39,23 @@ add_library(greenwater_core STATIC
   cpp/src/parallel.cpp
   cpp/src/poisson.cpp
   cpp/src/weighting.cpp
+  cpp/src/solver/advection.cpp
   cpp/src/solver/boundary_points.cpp
+  cpp/src/solver/cleanup.cpp
   cpp/src/solver/fluid_solver.cpp
   cpp/src/solver/free_surface.cpp
-  cpp/src/solver/position_based_dynamics.cpp)
+  cpp/src/solver/momentum.cpp
+  cpp/src/solver/neighbours.cpp
+  cpp/src/solver/point_order.cpp
+  cpp/src/solver/position_based_dynamics.cpp
+  cpp/src/solver/pressure_boundary.cpp
+  cpp/src/solver/pressure_equation.cpp
+  cpp/src/solver/pressure_solve.cpp
+  cpp/src/solver/pressure_sources.cpp
+  cpp/src/solver/sampling.cpp
+  cpp/src/solver/time_step.cpp
+  cpp/src/solver/viscous_term.cpp
+  cpp/src/solver/volume_conservation.cpp)
 add_library(greenwater::core ALIAS greenwater_core)
 set_target_properties(greenwater_core PROPERTIES OUTPUT_NAME greenwater EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_include_directories(greenwater_core PUBLIC

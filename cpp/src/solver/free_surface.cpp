@@ -144,6 +144,7 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
     const Real l = fsn[i].norm();  // zero for droplets and fragments (p = p_air exactly)
     fsn[i] = l > Real(0.1) ? VecT(fsn[i] / l) : VecT::Zero();
   }
+  for (Index i = 0; i < n_fluid_; ++i) cloud_.kind[i] = free_surface_[i] ? PointKind::free_surface : PointKind::fluid;
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::detect_free_surface(Operators<D, R>&);

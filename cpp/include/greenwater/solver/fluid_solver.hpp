@@ -16,6 +16,7 @@
 #include "greenwater/geometry.hpp"
 #include "greenwater/operators.hpp"
 #include "greenwater/point_cloud.hpp"
+#include "greenwater/poisson.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
 namespace gw {
@@ -48,6 +49,26 @@ enum class Phase : int {
   boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, count
 };
 const char* phase_name(Phase p);
+
+/// What the phases of one step hand each other (thesis §4.1), rebuilt every step: the operators
+/// on this step's cloud, the step, the viscous term, the pressure equation and its solution's
+/// gradient. Indices run over the whole cloud (fluid points, then boundary points) unless noted.
+template <int Dim, class Real>
+struct StepState {
+  using VecT = Vec<Dim, Real>;
+  Real dt = 0;
+  LaplacianWeighting weighting;
+  std::unique_ptr<Operators<Dim, Real>> operators;
+  std::vector<VecT> viscous;                     // lap u of (3.36), capped where nearly degenerate
+  std::vector<Real> divergence;                  // div u (3.23)
+  std::vector<VecT> divergence_gradient;         // grad div u, for curl curl u (2.23) at walls
+  PoissonBoundary<Dim, Real> boundary;           // each row's condition
+  std::vector<Real> values;                      // each row's source, Dirichlet or Neumann value
+  PoissonCoefficients<Dim, Real> coefficients;   // the quasi-compressible reaction term
+  std::unique_ptr<PoissonOperator<Dim, Real>> poisson;
+  std::vector<Real> rhs;
+  std::vector<VecT> velocity_start, acceleration_start, position_start;  // fluid points, u_n, a_n, x_n
+};
 
 template <int Dim, class Real>
 class FluidSolver {
@@ -98,11 +119,23 @@ class FluidSolver {
   Real rest_density() const { return rest_density_; }
 
  private:
-  void generate_boundary_points();
-  void detect_free_surface(Operators<Dim, Real>& ops);
-  Real choose_time_step(const NeighbourLists& nbrs, std::string& limit) const;
-  void enforce_walls(const std::vector<VecT>& displacement_reference);
-  Index remove_outside();
+  // The phases of step(), in order; each has its own file under cpp/src/solver/.
+  void sort_points();                                   // point_order.cpp
+  void generate_boundary_points();                      // boundary_points.cpp, steps 1-4
+  void build_operators();                               // neighbours.cpp, step 5
+  void detect_free_surface(Operators<Dim, Real>& ops);  // free_surface.cpp, steps 6-7
+  Real choose_time_step(const NeighbourLists& nbrs, std::string& limit) const;  // time_step.cpp
+  void viscous_term();                                  // viscous_term.cpp, step 8
+  void pressure_sources(Real dt);                       // pressure_sources.cpp, step 9
+  void pressure_boundary_conditions(Real dt);           // pressure_boundary.cpp, step 9
+  void assemble_pressure_equation(Real dt, StepReport& rep);  // pressure_equation.cpp, step 9
+  void solve_pressure(StepReport& rep);                 // pressure_solve.cpp, step 10
+  void momentum(Real dt);                               // momentum.cpp, steps 11-12
+  void advect(Real dt);                                 // advection.cpp, step 13
+  void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
+  void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp
+  Index remove_outside();                               // cleanup.cpp, step 15
+  void finish_step(Real dt, StepReport& rep);           // fluid_solver.cpp
 
   SolverSettings settings_;
   std::vector<Patch<Dim, Real>> patches_;
@@ -119,6 +152,7 @@ class FluidSolver {
   VecT gravity_;
   std::vector<Real> density_;  // PBD density of the fluid points after the last step
   std::array<double, static_cast<int>(Phase::count)> phase_times_{};
+  StepState<Dim, Real> state_;
 };
 
 }  // namespace gw

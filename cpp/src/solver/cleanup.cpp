@@ -1,0 +1,40 @@
+// Step 15 of §4.1: points that left the domain, or whose state is not finite, are removed.
+#include "greenwater/solver/fluid_solver.hpp"
+
+#include "solver_internal.hpp"
+
+namespace gw {
+
+using detail::compact;
+
+/// Step 15 of §4.1: points outside the domain box, or with non-finite state, are removed.
+template <int Dim, class Real>
+Index FluidSolver<Dim, Real>::remove_outside() {
+  std::vector<Index> keep;
+  keep.reserve(static_cast<std::size_t>(n_fluid_));
+  for (Index i = 0; i < n_fluid_; ++i) {
+    const VecT& x = cloud_.position[i];
+    bool ok = x.allFinite() && cloud_.velocity[i].allFinite();
+    if (ok && settings_.has_domain)
+      for (int a = 0; a < Dim; ++a) ok &= x[a] >= Real(settings_.domain_lo[a]) && x[a] <= Real(settings_.domain_hi[a]);
+    if (ok) keep.push_back(i);
+  }
+  const Index removed = n_fluid_ - static_cast<Index>(keep.size());
+  if (removed == 0) return 0;
+  std::vector<Index> all(keep);
+  for (Index b = n_fluid_; b < cloud_.size(); ++b) all.push_back(b);
+  cloud_.reorder_subset(all);
+  compact(velocity_previous_, keep);
+  compact(density_, keep);
+  compact(free_surface_, keep);
+  compact(free_surface_normal_, keep);
+  n_fluid_ = static_cast<Index>(keep.size());
+  removed_total_ += removed;
+  return removed;
+}
+
+#define GW_INSTANTIATE(D, R) template Index FluidSolver<D, R>::remove_outside();
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw

@@ -1,0 +1,54 @@
+// Step 10 of §4.1: the Krylov solve of the pressure equation, warm-started from the last
+// pressure, preconditioned by AMG or the diagonal.
+#include "greenwater/solver/fluid_solver.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "greenwater/krylov.hpp"
+#include "greenwater/krylov/amg.hpp"
+
+namespace gw {
+
+template <int Dim, class Real>
+void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
+  const SolverSettings& st = settings_;
+  const Index n = cloud_.size();
+  std::vector<Real> p(cloud_.pressure);
+  for (Index i = 0; i < n; ++i)
+    if (state_.boundary.kind[i] == BoundaryCondition::dirichlet) p[i] = state_.values[i];
+  krylov::Control control;
+  control.tolerance = st.max_error;
+  control.max_iterations = st.max_iterations;
+  const krylov::Method method = krylov::parse_method(st.solver);
+  krylov::Result kr;
+  // AMG only where the equation has Dirichlet points: on the confined (all-Neumann, shifted)
+  // cavity it converged in 10 iterations a step but the flow went unstable at t = 18.7 s (50^2;
+  // Jacobi runs to 30 s), so the singular case keeps Jacobi. auto: from 10k rows in 2D, from 50k
+  // in 3D, where Jacobi's iterations (which grow with the cloud) cost more than the V-cycle
+  // (measured, docs/architecture.md, session 9: 3D x1.0 at 27k, x1.1 at 64k, x1.7 at 216k rows).
+  const Index amg_rows = Dim == 2 ? 10000 : 50000;
+  const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && n >= amg_rows));
+  if (use_amg) {
+    const krylov::AmgPreconditioner<Real> amg(state_.poisson->assemble());
+    kr = krylov::solve(method, *state_.poisson, amg, state_.rhs.data(), p.data(), control);
+  } else if (st.preconditioner != "none") {
+    kr = krylov::solve(method, *state_.poisson, krylov::JacobiPreconditioner<Real>(*state_.poisson), state_.rhs.data(), p.data(), control);
+  } else {
+    kr = krylov::solve(method, *state_.poisson, krylov::IdentityPreconditioner<Real>{n}, state_.rhs.data(), p.data(), control);
+  }
+  bool finite = true;
+  for (Real v : p) finite &= std::isfinite(double(v));
+  if (!finite) throw std::runtime_error("pressure solve produced non-finite values (" + kr.message + ") at t = " +
+                                        std::to_string(time_) + " s; reduce the time step or check the case");
+  rep.iterations = kr.iterations;
+  rep.residual = kr.residual;
+  rep.solver_status = krylov::status_name(kr.status);
+  cloud_.pressure = p;
+}
+
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::solve_pressure(StepReport&);
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw
