@@ -18,7 +18,8 @@ name                               prefix of the output files [the file stem; fo
 description                        free text [""]
 dimensions                         2 or 3 (required)
 precision                          "single" | "double" ["double"]
-device                             "cpu" | "gpu" | "auto" ["cpu"]
+device                             "cpu" | "auto" ["cpu"]; "gpu" is refused: the flow solver runs on
+                                   the CPU (OpenMP) in this version
 gravity                            d-vector, m/s^2 [[0, -9.81] / [0, 0, -9.81]]
 end_time                           simulated time to stop at, > 0 [None: the CLI's --until]
 fluid.density                      kg/m^3, > 0 (required)
@@ -287,6 +288,12 @@ class _Validator:
             return None
         return x
 
+    def device(self, path, x):
+        if x == "gpu":
+            self.error(path, 'the flow solver runs on the CPU (OpenMP) in this version; set "device" to "cpu" or "auto"')
+            return None
+        return self.choice(path, x, ("cpu", "auto"))
+
     def number_or_auto(self, path, x):
         if x == "auto":
             return x
@@ -403,7 +410,7 @@ class _Validator:
         top, _ = self.section("", raw, {
             "name": self.name, "description": self.string, "dimensions": lambda p, x: self.d,
             "precision": lambda p, x: self.choice(p, x, ("single", "double")),
-            "device": lambda p, x: self.choice(p, x, ("cpu", "gpu", "auto")),
+            "device": lambda p, x: self.device(p, x),
             "gravity": self.vector,
             "end_time": lambda p, x: self.optional_positive(p, x, "s"),
         }, extra=_TOP_FIELDS[len(CASE_DEFAULTS[""]):], unsupported=("tank",))

@@ -116,9 +116,6 @@ class Simulation:
     # ---- set-up -----------------------------------------------------------------------------------------
     def _setup(self):
         c = self.case
-        if c["device"] == "gpu":
-            raise CaseError(["device: the flow solver runs on the CPU (OpenMP) in this version; "
-                             "set \"device\" to \"cpu\" or \"auto\""])
         self.dimensions = d = c["dimensions"]
         self.dtype = np.float32 if c["precision"] == "single" else np.float64
         self.name = c["name"]

@@ -104,8 +104,12 @@ def test_validation_does_not_change_its_input():
 
 
 def test_thesis_example_validates():
-    c = validate_case(copy.deepcopy(THESIS_EXAMPLE), default_name="lng_tank")
-    assert c["name"] == "lng_tank" and c["precision"] == "single" and c["device"] == "gpu"
+    # the example asks for the GPU, which the flow solver does not run on: the case layer says so
+    with pytest.raises(CaseError) as e:
+        validate_case(copy.deepcopy(THESIS_EXAMPLE), default_name="lng_tank")
+    assert any(m.startswith("device:") and '"cpu"' in m for m in e.value.errors), e.value.errors
+    c = validate_case(dict(copy.deepcopy(THESIS_EXAMPLE), device="auto"), default_name="lng_tank")
+    assert c["name"] == "lng_tank" and c["precision"] == "single" and c["device"] == "auto"
     assert c["fluid"]["flood_points"] == [[0.0, 0.1]] and "flood_point" not in c["fluid"]
     assert c["pressure_solver"]["solver"] == "tfqmr"  # the thesis's "qmr"
     assert c["resolution"]["compact_radius"] == 2.8

@@ -81,7 +81,7 @@ def test_amg_preconditioner_gives_the_jacobi_pressure_in_fewer_iterations():
 
 def test_lobovsky_2d_coarse_impact(tmp_path):
     # Delta = 10 mm (1800 points, 5 s). The flow is chaotic at impact, so single runs scatter: the
-    # bounds hold over the 10-run ensemble (scripts/analysis/lobovsky_ensemble.py --spacing 0.01,
+    # bounds hold over the 10-run ensemble (research/lobovsky_ensemble.py --spacing 0.01,
     # runs differing by 1e-4 m/s of initial velocity noise). With the defaults: impact noise (rms
     # off a 2 ms running mean) 27 Pa (18-39), oscillation index 1.3, impulse 498 Pa s (647), peak
     # 4.2 kPa (9.0), arrival 0.4407 s (0.4378-0.4450). With the PBD velocity take-back the PBD

@@ -37,7 +37,7 @@ void FluidSolver<Dim, Real>::pressure_sources(Real dt) {
     const Real cap = Real(1) / dt;
     // No damping source within wall_damping_layers Delta of a wall: there the step's map of the
     // divergence, I - lambda_F dt D G L^-1, has negative eigenvalues (-0.19 in corners, 76 of 256
-    // on a 16^2 box, scripts/analysis/projection_spectrum.py), so damping amplifies those modes.
+    // on a 16^2 box, research/projection_spectrum.py), so damping amplifies those modes.
     // Without the source in the first two layers the lowest eigenvalue is -0.005 (jittered
     // lattice; 0 on a regular one): the wall layers' divergence is left to the PBD.
     const Real wall_band2 = Real(st.wall_damping_layers * st.wall_damping_layers) * d * d;

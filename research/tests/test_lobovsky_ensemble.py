@@ -4,7 +4,7 @@ the solver (a variant that differs gives a different run)."""
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts" / "analysis"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import lobovsky_ensemble as le  # noqa: E402
 
 

@@ -7,7 +7,7 @@ sensor 1's noise (`compare.signal_noise` over 0.43-0.50 s: rms off a 2 ms runnin
 index and impulse over 0.35-0.6 s. Variants are JSON objects: case sections merged into the case,
 plus "settings" merged into the solver settings (names of `solver_settings.hpp`).
 
-    python scripts/analysis/lobovsky_ensemble.py [--spacing 0.005] [--runs 5] \
+    python research/lobovsky_ensemble.py [--spacing 0.005] [--runs 5] \
         [--variant NAME JSON] ...
 
     e.g. --variant clearance_0.4 '{"settings": {"wall_clearance": 0.4}}'

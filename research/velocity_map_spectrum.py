@@ -14,7 +14,7 @@ rows' divergence can be
 - `adjoint`: -G^T, the negative adjoint of the gradient with the boundary pressures eliminated
   through their (zero-valued) wall rows, the divergence of an exact projection.
 
-    python scripts/analysis/velocity_map_spectrum.py [m] [--jitter X]
+    python research/velocity_map_spectrum.py [m] [--jitter X]
 
 Measured 2026-12-17 (m = 12, free surface on top; docs/architecture.md, session 10), largest |eigenvalue|
 at a = 0.15 / 1:

@@ -8,7 +8,7 @@ fluid_solver.cpp), points stopped at the wall clearance (their velocity into the
 kind flips (fluid <-> free surface, §3.5). Prints, for each event, the share of the sum of the
 squared pressure changes that falls in steps with it, and lists the largest drops.
 
-    python scripts/analysis/impact_events.py [--spacing 0.005] [--seed 0] [--settings JSON]
+    python research/impact_events.py [--spacing 0.005] [--seed 0] [--settings JSON]
 
 Measured 2026-12-17 (5 mm, seed 0, t = 0.415-0.50 s, 160 steps): entering the band 54 steps, 49 %
 of the sum; kind flips 22 steps, 40 %; stops at the clearance 21 steps, 12 % (mean |dp| 353 Pa

@@ -8,7 +8,7 @@ left out: the merge of boundary points closer than 0.3 spacing and the gradient 
 free-surface points are the snapshot's; the Krylov solve is replaced by a sparse LU. The largest
 growth factors |1 + mu| come from ARPACK (eigenvalues mu of -G L^-1 R S with the largest real part).
 
-    python scripts/analysis/impact_cloud_spectrum.py [--time 0.4365] [--modes 40]
+    python research/impact_cloud_spectrum.py [--time 0.4365] [--modes 40]
 
 Measured 2026-12-17 (5 mm, seed 0, t = 0.4366 s, dt = 0.475 ms; a = 0.16 median at the sensor
 corner, 0.53 at most): the solver's step (no source within a spacing of a wall) grows modes at the

@@ -8,7 +8,7 @@ at a rate proportional to lambda_F. This script builds the three operators on a 
 m x m points in the unit box (boundary points projected from the first layer, one per wall in the
 corners, as the solver does), and prints K's extreme eigenvalues and where the lowest mode lives.
 
-    python scripts/analysis/projection_spectrum.py [m] [--free-surface] [--lambda-l X] [--tangential]
+    python research/projection_spectrum.py [m] [--free-surface] [--lambda-l X] [--tangential]
 
 Measured 2026-12-13 (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
 (along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but

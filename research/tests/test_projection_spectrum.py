@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts" / "analysis"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import projection_spectrum as ps  # noqa: E402
 
 
