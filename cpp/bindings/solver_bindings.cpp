@@ -52,9 +52,9 @@ SolverSettings settings_of(const py::dict& d) {
                                 "position_order", "fixed_time_step", "time_step", "cfl", "min_distance",
                                 "max_time_step", "initial_time_step", "max_growth", "solver", "max_iterations",
                                 "max_error", "preconditioner", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
-                                "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_blend", "free_surface_offset", "projection_distance",
+                                "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
-                                "pbd_relaxation", "pbd_velocity_update", "pbd_velocity", "viscous_safety", "lambda_b_velocity", "density_source", "sound_speed", "wall_damping_layers", "wall_damping_ramp", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
+                                "pbd_relaxation", "pbd_velocity", "viscous_safety", "density_source", "sound_speed", "wall_damping_layers", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
   for (auto item : d) {
     const std::string k = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
@@ -89,7 +89,6 @@ SolverSettings settings_of(const py::dict& d) {
   s.lambda_b = get(d, "lambda_b", s.lambda_b);
   s.free_surface_threshold = get(d, "free_surface_threshold", s.free_surface_threshold);
   s.scan_radius = get(d, "scan_radius", s.scan_radius);
-  s.free_surface_blend = get(d, "free_surface_blend", s.free_surface_blend);
   s.detect_free_surface = get(d, "detect_free_surface", s.detect_free_surface);
   s.free_surface_offset = get(d, "free_surface_offset", s.free_surface_offset);
   s.projection_distance = get(d, "projection_distance", s.projection_distance);
@@ -100,15 +99,12 @@ SolverSettings settings_of(const py::dict& d) {
   s.pbd_radius = get(d, "pbd_radius", s.pbd_radius);
   s.compression = get(d, "compression", s.compression);
   s.pbd_relaxation = get(d, "pbd_relaxation", s.pbd_relaxation);
-  s.pbd_velocity_update = get(d, "pbd_velocity_update", s.pbd_velocity_update);
   s.pbd_velocity = static_cast<PbdVelocity>(get(d, "pbd_velocity", static_cast<int>(s.pbd_velocity)));
   s.time_step_wall_pairs = get(d, "time_step_wall_pairs", s.time_step_wall_pairs);
   s.viscous_safety = get(d, "viscous_safety", s.viscous_safety);
-  s.lambda_b_velocity = get(d, "lambda_b_velocity", s.lambda_b_velocity);
   s.density_source = get(d, "density_source", s.density_source);
   s.sound_speed = get(d, "sound_speed", s.sound_speed);
   s.wall_damping_layers = get(d, "wall_damping_layers", s.wall_damping_layers);
-  s.wall_damping_ramp = get(d, "wall_damping_ramp", s.wall_damping_ramp);
   s.positive_stencil = get(d, "positive_stencil", s.positive_stencil);
   try {
     parse_positive_stencil(s.positive_stencil);

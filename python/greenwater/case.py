@@ -84,8 +84,6 @@ divergence_damping.density_source  kappa of a density-error source rho kappa (1 
                                    >= 0, or "auto": 0.02 with a free surface, 0.05 for a confined
                                    flow (free_surface.detect false) ["auto";
                                    docs/decisions/pbd-velocity-and-step.md]
-divergence_damping.lambda_v        eq. (3.74), the wall-normal velocity feedback at the rate
-                                   lambda_v / dt, 0 <= x <= 1 [0]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
                                    (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
                                    height (0 without gravity). Interior rows become
@@ -152,7 +150,7 @@ CASE_DEFAULTS = {
     "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
     "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "velocity": "keep", "two_sided": False},
     "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto", "lambda_v": 0.0,
+    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",
                            "sound_speed": "auto"},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
@@ -169,6 +167,7 @@ _UNSUPPORTED = {
     "tank": "open boundaries are not supported yet; remove the field",
     "velocity": "moving patches are not supported yet (planned with moving bodies); remove the field",
     "oscillation": "moving patches are not supported yet (planned with moving bodies); remove the field",
+    "lambda_v": "removed: the wall-normal velocity feedback (3.74) was measured no better than (3.75) with lambda_b alone; delete the field",
     "take_back": 'replaced by reordering.velocity: "keep" (the default), "take_back" (what true meant) or "projection"',
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
@@ -451,9 +450,8 @@ class _Validator:
             "lambda_b": lambda p, x: self.number(p, x, ge=0),
             "wall_layers": lambda p, x: self.number(p, x, ge=0, unit="units of spacing"),
             "density_source": lambda p, x: self.number_or_auto(p, x),
-            "lambda_v": lambda p, x: self.number(p, x, ge=0, le=1),
             "sound_speed": self.sound_speed,
-        })
+        }, unsupported=("lambda_v",))
         case["output"], _ = self.section("output", raw.get("output", {}), {
             "directory": self.directory,
             "interval": lambda p, x: self.optional_positive(p, x, "s"),

@@ -46,7 +46,6 @@ def solver_settings(case: dict) -> dict:
         lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
         lambda_b=case["divergence_damping"]["lambda_b"], wall_damping_layers=case["divergence_damping"]["wall_layers"],
         density_source=density_source(case),
-        lambda_b_velocity=case["divergence_damping"]["lambda_v"],
         **({} if case["divergence_damping"]["sound_speed"] == "auto" else {"sound_speed": case["divergence_damping"]["sound_speed"]}),
         detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
         pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_velocity=("keep", "take_back", "projection").index(pbd["velocity"]),

@@ -140,13 +140,12 @@ TEST(FluidSolver, StillWaterStaysHydrostatic) {
 
 /// The first step's pressure on the lattice at rest against rho g (H - y) at every fluid point,
 /// relative to rho g H.
-double hydrostatic_error(const std::string& positive_stencil, double free_surface_blend = 0) {
+double hydrostatic_error(const std::string& positive_stencil) {
   const double d = 0.05;
   Tank t = still_tank(d);
   SolverSettings s;
   s.spacing = d;
   s.positive_stencil = positive_stencil;
-  s.free_surface_blend = free_surface_blend;
   FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
   solver.step();
   const auto& c = solver.cloud();
@@ -163,39 +162,6 @@ TEST(FluidSolver, HydrostaticPressureIsExactWithoutThePositiveStencilClamp) {
   // changes the one-sided rows next to the walls and the pressure is off by percents.
   EXPECT_LT(hydrostatic_error("none"), 1e-4);
   EXPECT_GT(hydrostatic_error("all"), 1e-2);
-  // the soft free surface leaves a lattice's layers as they are (w = 1 on top, 0 below)
-  EXPECT_LT(hydrostatic_error("none", 0.5), 1e-4);
-}
-
-/// A droplet coming down onto the still tank's surface, above the point at x = 0.475: the first
-/// step's pressure at (0.475, 0.3) for heights z = 2 .. 0.8 Delta above the surface layer. The
-/// surface point under the droplet turns inner once the droplet enters its scan sphere (z < 1.8
-/// Delta). Returns the largest change of the probe between heights 0.02 Delta apart.
-double largest_pressure_jump(double free_surface_blend) {
-  const double d = 0.05;
-  double worst = 0, last = 0;
-  for (int k = 0; k <= 60; ++k) {
-    Tank t = still_tank(d);
-    const double z = (2.0 - 0.02 * k) * d;
-    t.points.push_back(V2(0.475, 0.475 + z));
-    SolverSettings s;
-    s.spacing = d;
-    s.initial_time_step = 1e-6;
-    s.free_surface_blend = free_surface_blend;
-    FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
-    solver.step();
-    const double p = solver.sample_pressure({V2(0.475, 0.3)})[0];
-    if (k > 0) worst = std::max(worst, std::abs(p - last));
-    last = p;
-  }
-  return worst;
-}
-
-TEST(FluidSolver, SoftFreeSurfaceChangesThePressureContinuously) {
-  const double sharp = largest_pressure_jump(0.0), soft = largest_pressure_jump(0.5);
-  // measured: 14 Pa in one step of 0.02 Delta at z = 1.8 Delta (sharp), at most 0.8 Pa (soft)
-  EXPECT_GT(sharp, 10.0);  // Pa: the Dirichlet row under the droplet switches to an inner row
-  EXPECT_LT(soft, 0.15 * sharp) << "sharp " << sharp << " Pa, soft " << soft << " Pa";
 }
 
 /// Largest acceleration of a five-point filament of spray, nearly on a line, above the still tank

@@ -76,7 +76,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
     assert c["reordering"] == {"iterations": 7, "radius": 1.6, "compression": 1.0, "velocity": "keep", "two_sided": False}
     assert c["free_surface"] == {"detect": True, "threshold": 0.5, "scan_radius": 0.8}
-    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto", "lambda_v": 0.0,
+    assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",
                                         "sound_speed": "auto"}
     assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True}
     assert c["patches"]["tank"] == {

@@ -39,10 +39,8 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   require(st.position_order >= 1 && st.position_order <= 3, "integration.position must be 1, 2 or 3");
   require(!st.fixed_time_step || st.time_step > 0, "integration.time_step.fixed must be positive");
   require(st.pbd_radius > 1.0, "reordering.radius must exceed 1 (in units of spacing)");
-  require(st.free_surface_blend >= 0 && st.free_surface_blend < 1, "free_surface_blend must lie in [0, 1)");
   require(st.sound_speed >= 0 && std::isfinite(st.sound_speed),
           "divergence_damping.sound_speed must be >= 0 (m/s; 0 for incompressible)");
-  require(st.wall_damping_ramp >= 0, "wall_damping_ramp must not be negative");
   require(st.preconditioner == "auto" || st.preconditioner == "jacobi" || st.preconditioner == "amg" ||
               st.preconditioner == "none",
           "pressure_solver.preconditioner must be \"auto\", \"jacobi\", \"amg\" or \"none\"");
@@ -112,7 +110,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   state_.dt = dt;
   viscous_term();  // step 8
   pressure_sources(dt);  // step 9
-  pressure_boundary_conditions(dt);
+  pressure_boundary_conditions();
   assemble_pressure_equation(dt, rep);
   timer.lap(Phase::pressure_setup);
   solve_pressure(rep);  // step 10

@@ -34,7 +34,6 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   const Real vd = Real(M_PI * (Dim + 1) / 3.0 * std::pow(hd, Dim));  // (3.48)
   const Real limit = Real(settings_.free_surface_threshold) * vd;
   free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
-  surface_weight_.assign(static_cast<std::size_t>(n_fluid_), Real(0));
   free_surface_normal_.assign(static_cast<std::size_t>(n_fluid_), VecT::Zero());
   VecT* fsn = free_surface_normal_.data();
   const NeighbourLists& nb = ops.neighbours();
@@ -42,7 +41,6 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   const Index* idx = nb.indices.data();
   const VecT* x = ops.positions().data();
   std::uint8_t* fs = free_surface_.data();
-  Real* sw = surface_weight_.data();
   const VecT* bop = bo.data();
   const Real* vol = volume.data();
   const std::uint8_t* q = quality.data();
@@ -52,64 +50,46 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   const PatchView<Dim, Real>* pv = views.data();
   const Index np = static_cast<Index>(views.size());
   if (!settings_.detect_free_surface) return;
-  // The soft free surface (free_surface_blend = b > 0) ramps both tests: the surface weight is
-  // w_V(V) w_R(distance of the scan sphere's nearest point); b = 0 gives the sharp tests, w in {0, 1}.
-  const Real b = Real(settings_.free_surface_blend);
-  const Real vol_lo = limit * (Real(1) - b), vol_hi = limit * (Real(1) + b);
   const Real scan = Real(settings_.scan_radius) * d;
-  const Real scan_lo = scan * (Real(1) - b), scan_hi = scan * (Real(1) + b);
-  // 1 below lo, 0 above hi, smooth between (a sharp step at lo = hi: 1 exactly when a < hi)
-  auto falling = [](Real a, Real lo, Real hi) -> Real {
-    if (!(hi > lo)) return a < hi ? Real(1) : Real(0);
-    if (a <= lo) return Real(1);
-    if (a >= hi) return Real(0);
-    const Real t = (hi - a) / (hi - lo);
-    return t * t * (Real(3) - Real(2) * t);
-  };
   parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
     if (off[i + 1] - off[i] < Dim + 1 || (q[i] & stencil_isolated)) {
       fs[i] = 1;
-      sw[i] = Real(1);
       return;
     }
-    const Real w_volume = falling(vol[i], vol_lo, vol_hi);  // (3.47)
-    if (!(w_volume > Real(0))) return;  // an inner point
+    if (!(vol[i] < limit)) return;  // (3.47): an inner point
     const Real len = bop[i].norm();
     if (!(len * d > Real(1e-6))) {
       fs[i] = 1;
-      sw[i] = Real(1);
       return;
     }
     // The scan sphere at x + Delta m finds void when it holds no point and does not reach a solid
     // wall (walls are never void: a point pressed into a corner, whose projections lie just
     // outside the sphere, or a near-wall point without boundary points must stay inner).
     // along_wall: only a centre inside the solid blocks (the sphere may touch the wall it runs along).
-    // Returns how void it is: 1 - falling(distance of the nearest point to the centre).
-    auto void_at = [&](const VecT& m, bool along_wall) -> Real {
+    // Void: no point nearer the centre than the scan radius.
+    auto void_at = [&](const VecT& m, bool along_wall) -> bool {
       const VecT centre = x[i] + d * m;
       for (Index p = 0; p < np; ++p) {
         const ClosestPoint<Dim, Real> c = closest_point(pv[p], centre, d);
-        if (c.found() && (c.signed_distance > Real(0) || (!along_wall && c.distance < scan))) return Real(0);
+        if (c.found() && (c.signed_distance > Real(0) || (!along_wall && c.distance < scan))) return false;
       }
       Real nearest2 = std::numeric_limits<Real>::infinity();
       for (Index k = off[i]; k < off[i + 1]; ++k) nearest2 = std::min(nearest2, (x[idx[k]] - centre).squaredNorm());
-      return Real(1) - falling(std::sqrt(nearest2), scan_lo, scan_hi);
+      return !(std::sqrt(nearest2) < scan);
     };
     const VecT n = -bop[i] / len;
-    Real w_scan = void_at(n, false);
+    bool scan_void = void_at(n, false);
     // Next to a wall the normal estimate leans towards the wall (the wall has one row of points,
     // the fluid several): also scan along the wall, the normal with its wall-normal part removed.
-    for (Index p = 0; p < np && w_scan < Real(1); ++p) {
+    for (Index p = 0; p < np && !scan_void; ++p) {
       const ClosestPoint<Dim, Real> c = closest_point(pv[p], x[i], d);
       if (!c.found()) continue;
       VecT t = n - n.dot(c.normal) * c.normal;
       const Real tl = t.norm();
-      if (tl > Real(0.1)) w_scan = std::max(w_scan, void_at(t / tl, true));
+      if (tl > Real(0.1)) scan_void = void_at(t / tl, true);
     }
-    const Real w = w_volume * w_scan;
-    if (!(w > Real(0))) return;
-    sw[i] = w;
-    fs[i] = w >= Real(0.5) ? 1 : 0;
+    if (!scan_void) return;
+    fs[i] = 1;
     fsn[i] = n;
   });
   // Free-surface normals next to walls (3.53 uses them for the hydrostatic extrapolation): for
@@ -124,7 +104,7 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   const VecT* nrm = cloud_.normal.data();
   const Index nfl = n_fluid_;
   parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
-    if (!(sw[i] > Real(0))) return;
+    if (!fs[i]) return;
     VecT m = fsn[i];
     VecT seen[3];
     int count = 0;

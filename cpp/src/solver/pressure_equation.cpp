@@ -74,10 +74,7 @@ void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep
         state_.boundary.parent[q] = -1;
         state_.values[q] = 0;
         if (!state_.boundary.pull.empty()) state_.boundary.pull[q] = 0;
-        if (q < nf) {
-          free_surface_[q] = 1;
-          surface_weight_[q] = Real(1);
-        }
+        if (q < nf) free_surface_[q] = 1;
         for (Index b = nf; b < n; ++b)
           if (state_.boundary.parent[b] == q) {
             state_.boundary.kind[b] = BoundaryCondition::dirichlet;

@@ -32,7 +32,7 @@ void FluidSolver<Dim, Real>::pressure_sources(Real dt) {
     const VecT* u = cloud_.velocity.data();
     const Real* dv = state_.divergence.data();
     Real* val = state_.values.data();
-    const Real* sw = surface_weight_.data();
+    const std::uint8_t* surface = free_surface_.data();
     const Real lc = Real(st.lambda_c), cmin = Real(st.c_min), d = delta_;
     const Real cap = Real(1) / dt;
     // No damping source within wall_damping_layers Delta of a wall: there the step's map of the
@@ -42,28 +42,16 @@ void FluidSolver<Dim, Real>::pressure_sources(Real dt) {
     // lattice; 0 on a regular one): the wall layers' divergence is left to the PBD.
     const Real wall_band2 = Real(st.wall_damping_layers * st.wall_damping_layers) * d * d;
     const VecT* xp = cloud_.position.data();
-    // wall_damping_ramp > 0: the source fades in over that many Delta beyond the band instead of
-    // switching on at its edge (points leaving a wall then feel no jump in their row)
-    const Real ramp = Real(st.wall_damping_ramp) * d, band = std::sqrt(wall_band2);
-    const Real reach2 = (band + ramp) * (band + ramp);
     parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      if (sw[i] >= Real(1)) return;  // a Dirichlet row
-      Real fade = 1;
-      if (wall_band2 > 0) {
-        Real nearest2 = reach2;
+      if (surface[i]) return;  // a Dirichlet row
+      if (wall_band2 > 0)
         for (Index k = off[i]; k < off[i + 1]; ++k)
-          if (idx[k] >= nf) nearest2 = std::min(nearest2, (xp[idx[k]] - xp[i]).squaredNorm());
-        if (nearest2 < wall_band2) return;
-        if (ramp > 0 && nearest2 < reach2) {
-          const Real t = (std::sqrt(nearest2) - band) / ramp;
-          fade = t * t * (Real(3) - Real(2) * t);
-        }
-      }
+          if (idx[k] >= nf && (xp[idx[k]] - xp[i]).squaredNorm() < wall_band2) return;
       Real cmax = 0;  // c_max,i of (3.70): the largest relative speed in the neighbourhood
       for (Index k = off[i]; k < off[i + 1]; ++k) cmax = std::max(cmax, (u[i] - u[idx[k]]).norm());
       // (3.70), capped at 1/dt, the full BDF1 correction (3.68) beyond which the damping overshoots
       const Real lambda_f = std::min(std::max(lc * cmax / d, cmin / d), cap);
-      val[i] = fade * rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
+      val[i] = rho * lambda_f * dv[i];  // (3.65): lap p = rho lambda_F div u
     });
   }
   // Optional density-error source (as in density-invariant ISPH): lap p += rho kappa (1 - rho_i /

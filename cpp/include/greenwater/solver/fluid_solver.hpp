@@ -127,7 +127,7 @@ class FluidSolver {
   Real choose_time_step(const NeighbourLists& nbrs, std::string& limit) const;  // time_step.cpp
   void viscous_term();                                  // viscous_term.cpp, step 8
   void pressure_sources(Real dt);                       // pressure_sources.cpp, step 9
-  void pressure_boundary_conditions(Real dt);           // pressure_boundary.cpp, step 9
+  void pressure_boundary_conditions();                  // pressure_boundary.cpp, step 9
   void assemble_pressure_equation(Real dt, StepReport& rep);  // pressure_equation.cpp, step 9
   void solve_pressure(StepReport& rep);                 // pressure_solve.cpp, step 10
   void momentum(Real dt);                               // momentum.cpp, steps 11-12
@@ -144,7 +144,6 @@ class FluidSolver {
   Index n_fluid_ = 0;
   std::vector<VecT> velocity_previous_;  // u_{n-1} of the fluid points
   std::vector<std::uint8_t> free_surface_;
-  std::vector<Real> surface_weight_;  // w of the soft free surface (solver_settings.hpp): 1 Dirichlet, 0 interior
   std::vector<VecT> free_surface_normal_;  // n_i = -B_i o_i / |B_i o_i| of free-surface points
   double time_ = 0, dt_previous_ = 0;
   Index steps_ = 0, removed_total_ = 0;

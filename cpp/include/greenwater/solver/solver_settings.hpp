@@ -68,32 +68,16 @@ struct SolverSettings {
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
   double c_min = 0.0;               // m/s, floor of the damping speed
   double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (fluid_solver.cpp)
-  double lambda_b_velocity = 0.0;   // (3.74) velocity feedback, rate lambda_v / dt; 0: off
   // Pressure propagation speed c_S (m/s, (3.69)) of the quasi-compressible interior rows
   // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (fluid_solver.cpp); 0: incompressible
   double sound_speed = 0.0;
   double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
-  double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (fluid_solver.cpp)
-  // and the source fades in over this many Delta beyond that (0: a sharp edge). Measured (Lobovsky
-  // 2D, 5 mm, 5 runs): 0.5 / 1 give impact noise 175 / 151 Pa (213 at 0) but impulse 594 / 533 Pa s
-  // (628 at 0, experiment 647): the noise falls with the impact itself
-  double wall_damping_ramp = 0.0;
+  double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (pressure_sources.cpp)
 
   // ---- free surface (§3.5) ----
   bool detect_free_surface = true;      // false: a confined flow (all-Neumann pressure equation, §5.2)
   double free_surface_threshold = 0.5;  // lambda_FS of (3.47)
   double scan_radius = 0.8;             // R / Delta of the scan sphere (§3.5.2)
-  // Soft free surface: half-width b of the ramps that replace the two sharp tests of §3.5, as a
-  // fraction of their thresholds: the volume test ramps over V / V_d in [lambda_FS (1 - b),
-  // lambda_FS (1 + b)], the scan sphere over its nearest point's distance in [R (1 - b), R (1 + b)].
-  // Their product w is the surface weight: w = 1 a Dirichlet row, 0 < w < 1 an interior row pulled
-  // towards the Dirichlet value (PoissonBoundary::pull), w = 0 the interior row. The flag (output
-  // kind, the PBD) is w >= 1/2. 0: the sharp tests (a point's row jumps when it changes kind).
-  // Measured (docs/architecture.md, session 7): at b = 0.5 the Lobovsky 2D post-impact noise falls
-  // from 50 to 37 Pa, the impact noise does not (218 against 213 Pa); the 3D still tank breaks (its
-  // lattice's surface layer, V / V_d = 0.26, lies inside the ramp: 2.4 % pressure error) and the 2D
-  // dam break at a/Delta = 80 costs 3x. Hence off, and a solver setting, not a case field.
-  double free_surface_blend = 0.0;
   // Where p = p_air holds, in units of Delta beyond the free-surface points along their normal:
   // each point stands for a cell, so the surface lies Delta/2 beyond the outermost points; the
   // Dirichlet value is the hydrostatic extrapolation p_i = rho s Delta max(0, n.(a_i - f)) (0: p_i = 0).
@@ -116,7 +100,6 @@ struct SolverSettings {
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
   PbdVelocity pbd_velocity = PbdVelocity::keep;  // what the correction does to the velocity (fluid_solver.cpp)
   bool pbd_two_sided = false;       // points with no free surface within h: expansion corrected too
-  bool pbd_velocity_update = false;  // carry velocities to the corrected positions (Taylor (3.5)); off: see fluid_solver.cpp
 
   // ---- domain: points outside [lo, hi] are removed (step 15 of §4.1) ----
   bool has_domain = false;
