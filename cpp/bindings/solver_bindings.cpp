@@ -46,15 +46,18 @@ T get(const py::dict& d, const char* key, T fallback) {
   return d.contains(key) ? d[key].cast<T>() : fallback;
 }
 
-SolverSettings settings_of(const py::dict& d) {
-  SolverSettings s;
-  static const char* known[] = {"spacing", "compact_radius", "density", "viscosity", "gravity", "velocity_scheme",
+/// Every solver setting the case layer may pass (SolverSettings, solver_settings.hpp).
+const char* const known[] = {"spacing", "compact_radius", "density", "viscosity", "gravity", "velocity_scheme",
                                 "position_order", "fixed_time_step", "time_step", "cfl", "min_distance",
                                 "max_time_step", "initial_time_step", "max_growth", "solver", "max_iterations",
                                 "max_error", "preconditioner", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
                                 "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
                                 "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
                                 "pbd_relaxation", "pbd_velocity", "viscous_safety", "density_source", "sound_speed", "wall_damping_layers", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
+
+SolverSettings settings_of(const py::dict& d) {
+  SolverSettings s;
+
   for (auto item : d) {
     const std::string k = py::str(item.first);
     if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
@@ -295,6 +298,8 @@ void bind(py::module_& m, const std::string& suffix) {
 }  // namespace
 
 void bind_solver(py::module_& m) {
+  m.def("solver_setting_names", [] { return std::vector<std::string>(std::begin(known), std::end(known)); },
+        "The names of the solver settings the core accepts (SolverSettings).");
   bind<2, float>(m, "2f");
   bind<2, double>(m, "2d");
   bind<3, float>(m, "3f");

@@ -30,6 +30,22 @@ _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "fre
                "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
 
 
+#: Core settings with no case field, kept at the core's defaults (solver_settings.hpp), and why.
+#: tests/python/test_settings_schema.py checks that every core setting is either filled from a
+#: case field by solver_settings() or listed here.
+INTERNAL_SETTINGS = {
+    "max_growth": "dt grows by at most 1.25 per step: keeps BDF2's step ratio bounded",
+    "diagonal_shift": "eps_ii of §3.6.2, only fixes a singular system's constant",
+    "lambda_laplacian": "lambda_L of (3.59), 1: the thesis's Neumann rows",
+    "free_surface_offset": "the surface lies Delta/2 beyond the outermost points (each stands for a cell)",
+    "projection_distance": "fluid points within Delta of a wall get a boundary point",
+    "merge_distance": "boundary points closer than 0.3 Delta to an earlier one are dropped",
+    "wall_clearance": "fluid points are kept 0.48 Delta off walls (docs/decisions)",
+    "pbd_relaxation": "eps_P of (3.96)",
+    "gradient_resolution": "no pressure force across directions a stencil does not resolve",
+}
+
+
 def solver_settings(case: dict) -> dict:
     """The core solver's settings from a validated case."""
     integ, ts = case["integration"], case["integration"]["time_step"]
