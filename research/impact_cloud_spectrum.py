@@ -1,5 +1,5 @@
-"""Spectrum of one pressure step on the cloud of the Lobovsky 2D impact (docs/architecture.md,
-session 10): the velocity map of `velocity_map_spectrum.py`, u -> (I - G L^-1 R S) u, built on the
+"""Spectrum of one pressure step on the cloud of the Lobovsky 2D impact: the velocity map of
+`velocity_map_spectrum.py`, u -> (I - G L^-1 R S) u, built on the
 solver's own cloud at an instant of the impact instead of a lattice, with each point's damping
 a_i = min(c_max,i dt / Delta, 1) of (3.70) taken from the snapshot's velocities.
 
@@ -10,7 +10,7 @@ growth factors |1 + mu| come from ARPACK (eigenvalues mu of -G L^-1 R S with the
 
     python research/impact_cloud_spectrum.py [--time 0.4365] [--modes 40]
 
-Measured 2026-12-17 (5 mm, seed 0, t = 0.4366 s, dt = 0.475 ms; a = 0.16 median at the sensor
+Measured (5 mm, seed 0, t = 0.4366 s, dt = 0.475 ms; a = 0.16 median at the sensor
 corner, 0.53 at most): the solver's step (no source within a spacing of a wall) grows modes at the
 sensor corner by 1.023 a step (at x = 1.599, z = 0.018 m: two spacings from the wall, beyond the
 band) and 1.013 (x = 1.603, z = 0.035); with the source in the band too, 1.062 at the corner point.

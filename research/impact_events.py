@@ -1,5 +1,4 @@
-"""What coincides with the pressure drops at sensor 1 of the Lobovsky 2D impact (docs/architecture.md,
-session 10).
+"""What coincides with the pressure drops at sensor 1 of the Lobovsky 2D impact .
 
 Steps the case one step at a time through the impact and counts, in a box of 30 x 30 mm at the
 sensor (the corner of the floor and the downstream wall): points entering the band within one
@@ -10,7 +9,7 @@ squared pressure changes that falls in steps with it, and lists the largest drop
 
     python research/impact_events.py [--spacing 0.005] [--seed 0] [--settings JSON]
 
-Measured 2026-12-17 (5 mm, seed 0, t = 0.415-0.50 s, 160 steps): entering the band 54 steps, 49 %
+Measured (5 mm, seed 0, t = 0.415-0.50 s, 160 steps): entering the band 54 steps, 49 %
 of the sum; kind flips 22 steps, 40 %; stops at the clearance 21 steps, 12 % (mean |dp| 353 Pa
 against 372 without). Three of the four largest drops come with none of these events.
 """

@@ -12,7 +12,7 @@ plus "settings" merged into the solver settings (names of `solver_settings.hpp`)
 
     e.g. --variant clearance_0.4 '{"settings": {"wall_clearance": 0.4}}'
 
-Measured 2026-12-13 (docs/architecture.md, "Impact noise"), 5 runs at 5 mm, 2 threads, about
+Measured, 5 runs at 5 mm, 2 threads, about
 20 s a run: the default gives median noise 251 Pa (197-602), wall clearance 0.4 gives 619 Pa
 (229-2223); the experiment's record gives 6 Pa.
 """

@@ -10,7 +10,7 @@ corners, as the solver does), and prints K's extreme eigenvalues and where the l
 
     python research/projection_spectrum.py [m] [--free-surface] [--lambda-l X] [--tangential]
 
-Measured 2026-12-13 (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
+Measured (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenvalues
 (along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but
 that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge. With no
 source in the first layer (--wall-layers 1) the minimum is -0.005 (-0.011 with --jitter 0.15).

@@ -16,7 +16,7 @@ rows' divergence can be
 
     python research/velocity_map_spectrum.py [m] [--jitter X]
 
-Measured 2026-12-17 (m = 12, free surface on top; docs/architecture.md, session 10), largest |eigenvalue|
+Measured (m = 12, free surface on top), largest |eigenvalue|
 at a = 0.15 / 1:
 - the solver's (no source within one spacing of a wall): 1.0008 / 1.0056, the modes just under
   the free surface, not at the walls;

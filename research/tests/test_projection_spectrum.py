@@ -19,7 +19,7 @@ def test_damping_is_anti_damped_at_walls_unless_the_first_layer_is_left_out():
     masked = np.linalg.eigvals(K * (dist >= 1.0 / m)[None, :]).real.min()
     assert masked > -0.01  # measured -0.005
     assert np.linalg.eigvals(K).real.max() < 1.0 + 1e-9  # the bulk is damped, never over-corrected
-    # the tangential divergence in the wall band (session 7): almost no negative eigenvalue either
+    # the tangential divergence in the wall band: almost no negative eigenvalue either
     # (measured -0.007), yet in the Lobovsky flow that source blew up (docs/architecture.md)
     Kt, _ = ps.build(m, False, 1.0, tangential=True)
     assert -0.02 < np.linalg.eigvals(Kt).real.min() < 0

@@ -1,5 +1,5 @@
-"""The measurement behind leaving the wall band without a damping source (docs/architecture.md,
-session 10): one pressure step as a map of the velocities amplifies wall modes when the band has
+"""The measurement behind leaving the wall band without a damping source (research/velocity_map_spectrum.py):
+one pressure step as a map of the velocities amplifies wall modes when the band has
 the solver's source, and no mode with the adjoint divergence, which is not consistent."""
 import sys
 from pathlib import Path

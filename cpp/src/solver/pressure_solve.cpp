@@ -26,7 +26,7 @@ void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
   // cavity it converged in 10 iterations a step but the flow went unstable at t = 18.7 s (50^2;
   // Jacobi runs to 30 s), so the singular case keeps Jacobi. auto: from 10k rows in 2D, from 50k
   // in 3D, where Jacobi's iterations (which grow with the cloud) cost more than the V-cycle
-  // (measured, docs/architecture.md, session 9: 3D x1.0 at 27k, x1.1 at 64k, x1.7 at 216k rows).
+  // (measured: 3D x1.0 at 27k, x1.1 at 64k, x1.7 at 216k rows).
   const Index amg_rows = Dim == 2 ? 10000 : 50000;
   const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && n >= amg_rows));
   if (use_amg) {

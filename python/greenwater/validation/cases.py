@@ -365,9 +365,9 @@ def main(argv=None) -> int:
             records += lobovsky_resolutions(out, 2, (0.02,) if a.quick else (0.01, 0.005), until=0.6)
             if a.quick:
                 records.append(lobovsky(out, 3, spacing=0.03, until=0.45))
-            elif a.fine:  # plus 216 000 points at 5 mm: 518 steps in 43 min on 2 cores (AMG, 2026-12-16)
+            elif a.fine:  # plus 216 000 points at 5 mm: 518 steps in 43 min on 2 cores (AMG)
                 records += lobovsky_resolutions(out, 3, (0.02, 0.01, 0.005), until=0.5)
-            else:  # 3150 and 27000 points; the second takes about 4 min on 2 cores (2026-12-16)
+            else:  # 3150 and 27000 points; the second takes about 4 min on 2 cores
                 records += lobovsky_resolutions(out, 3, (0.02, 0.01), until=0.6)
         elif name == "cavity":
             records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)

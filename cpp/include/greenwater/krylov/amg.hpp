@@ -35,7 +35,7 @@ struct AmgOptions {
   // Plain aggregation (P = P0) by default: on the pressure equation of the 2D dam break at 80k
   // points smoothed aggregation needs 6 iterations but 335 ms of set-up a step, plain aggregation
   // 20 iterations and 45 ms; its coarse correction is too small (a piecewise-constant P) and is
-  // scaled by over_correction: 1.5 gives 16 iterations (2: 18). Measured 2026-12-13, 2 threads.
+  // scaled by over_correction: 1.5 gives 16 iterations (2: 18). Measured on 2 threads.
   bool smoothed_prolongation = false;
   double over_correction = 1.5;
 };

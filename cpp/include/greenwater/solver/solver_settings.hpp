@@ -40,7 +40,7 @@ struct SolverSettings {
   // (3.100) also between a fluid point and the boundary points (its own projection included).
   // Off: a point's approach to a wall is stopped by the wall clearance (enforce_walls), not by the
   // step, and at an impact the step collapsed to the time to cover the last (clearance -
-  // Delta_min). Measured (Lobovsky 2D, 5 mm, 2 x 10 runs, docs/architecture.md, session 9): off,
+  // Delta_min). Measured (Lobovsky 2D, 5 mm, 2 x 10 runs): off,
   // impact noise 193 / 199 Pa against 259 / 396, the same impulse, 10-14 % fewer steps.
   bool time_step_wall_pairs = false;
   double viscous_safety = 0.25;     // dt <= viscous_safety (1/2)^d Delta^2 / nu (explicit viscosity)
