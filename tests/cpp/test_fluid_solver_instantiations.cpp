@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "greenwater/solver/fluid_solver.hpp"
@@ -75,7 +76,8 @@ TYPED_TEST(FluidSolverInstantiation, StillWaterIsHydrostatic) {
   for (Index i = 0; i < solver.fluid_size(); ++i)
     worst = std::max(worst, std::abs(double(c.pressure[i]) - 1000 * 9.81 * (depth - double(c.position[i][Dim - 1]))));
   // every row is exact for the hydrostatic field; single precision leaves its rounding
-  EXPECT_LT(worst / rgh, std::is_same_v<Real, float> ? 1e-3 : 1e-4);
+  const double tolerance = std::is_same_v<Real, float> ? 1e-3 : 1e-4;
+  EXPECT_LT(worst / rgh, tolerance);
   EXPECT_LT(r.max_speed, 1e-3 * std::sqrt(9.81 * depth));
   EXPECT_EQ(solver.total_removed(), 0);
 }
