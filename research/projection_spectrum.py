@@ -14,7 +14,7 @@ Measured (m = 16): min eigenvalue -0.19 (the four corners), 76 negative eigenval
 (along the walls), for every Laplacian variant and Neumann form; with L = D G instead, K = I, but
 that matrix's condition number is 10^6 (against 6e2 for L) and GMRES does not converge. With no
 source in the first layer (--wall-layers 1) the minimum is -0.005 (-0.011 with --jitter 0.15).
-Session 7 (--tangential): a source from the tangential divergence tr((I - n n) grad u) within one
+With --tangential: a source from the tangential divergence tr((I - n n) grad u) within one
 spacing of a wall gives -0.007 as well; in the Lobovsky flow it blew up all the same.
 """
 from __future__ import annotations

@@ -30,7 +30,7 @@ at a = 0.15 / 1:
   2.6 1/s against 1.0 for (3.23) and 4.4 for the adjoint (m = 12); in the flow (over the fluid
   points only, 1.0009 / 1.0058 here) the noise rose to ~2 kPa.
 In the Lobovsky flow the band source blew up, with the feedback b = lambda_F dt and without it
-(docs/architecture.md).
+(docs/decisions/007-no-damping-source-in-the-wall-band.md).
 """
 from __future__ import annotations
 

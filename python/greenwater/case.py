@@ -33,7 +33,7 @@ pressure_solver.max_iterations     integer >= 1 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
                                    multigrid; auto: amg for clouds with a free surface of 10k+
-                                   points in 2D, 50k+ in 3D, jacobi otherwise (docs/architecture.md)
+                                   points in 2D, 50k+ in 3D, jacobi otherwise (docs/decisions/010-amg-preconditioner.md)
 pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "auto" | "none" |
                                    "all" | "next_to_dirichlet" ["auto": "all" for a confined flow
                                    (free_surface.detect false; the 50^2 cavity's v profile 0.068 rms
@@ -47,7 +47,7 @@ integration.time_step.fixed        dt, > 0; required with mode "fixed", refused 
 integration.time_step.cfl          eps_c of eq. (3.86), > 0 [1.8]
 integration.time_step.min_distance Delta_min of eq. (3.100), units of spacing, 0 <= x < 1; 0 turns
                                    the pair bound off (3x fewer steps, impacts resolved too coarsely
-                                   in time) [0.4; docs/decisions/pbd-velocity-and-step.md]
+                                   in time) [0.4; docs/decisions/001-pbd-velocity-density-source-and-step.md]
 integration.time_step.wall_pairs   (3.100) also between fluid and boundary points, true | false [false];
                                    true suits confined flows (the cavity), false impacts
 integration.time_step.viscous      explicit viscosity bound dt <= x (1/2)^d Delta^2 / nu, 0 < x <= 1 [0.25]
@@ -63,7 +63,7 @@ reordering.velocity                what the PBD correction dx does to a point's 
                                    (nothing), "take_back" (a correction against the motion removes
                                    that velocity: a drag that grows with resolution) or "projection"
                                    (u += dx/dt, as position-based fluids: spray, late impacts)
-                                   ["keep"; docs/decisions/pbd-velocity-and-step.md]
+                                   ["keep"; docs/decisions/001-pbd-velocity-density-source-and-step.md]
 reordering.two_sided               the density constraint also corrects expansion (points pulled
                                    together) where no free surface is within h: quiets a still
                                    tank, slows a dam-break front (measured) [false]
@@ -78,18 +78,18 @@ divergence_damping.lambda_b        eq. (3.75), >= 0 [0.25]; the wall-normal acce
                                    Lobovsky impact signal flips sign every step and, without the
                                    positive-stencil clamp, blows up)
 divergence_damping.wall_layers     no (3.65) source within this distance of a wall, units of spacing,
-                                   >= 0 (the damping is anti-damped there, docs/architecture.md) [1]
+                                   >= 0 (the damping is anti-damped there, docs/decisions/007-no-damping-source-in-the-wall-band.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
                                    away from the free surface (what the PBD leaves of a compression),
                                    >= 0, or "auto": 0.02 with a free surface, 0.05 for a confined
                                    flow (free_surface.detect false) ["auto";
-                                   docs/decisions/pbd-velocity-and-step.md]
+                                   docs/decisions/001-pbd-velocity-density-source-and-step.md]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
                                    (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
                                    height (0 without gravity). Interior rows become
                                    lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
                                    pressure builds over a few steps instead of overshooting
-                                   (Lobovsky 2D: impact noise / 6, docs/architecture.md). Keep it
+                                   (Lobovsky 2D: impact noise / 6, docs/decisions/012-quasi-compressible-pressure-rows.md). Keep it
                                    above ~3 times the fastest flow speed; where the flow is not
                                    driven by gravity (a body entering still water) set it
                                    (summary.json: max_speed_over_sound_speed) ["auto"]

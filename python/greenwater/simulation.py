@@ -40,7 +40,7 @@ INTERNAL_SETTINGS = {
     "free_surface_offset": "the surface lies Delta/2 beyond the outermost points (each stands for a cell)",
     "projection_distance": "fluid points within Delta of a wall get a boundary point",
     "merge_distance": "boundary points closer than 0.3 Delta to an earlier one are dropped",
-    "wall_clearance": "fluid points are kept 0.48 Delta off walls (docs/decisions)",
+    "wall_clearance": "fluid points are kept 0.48 Delta off walls (docs/decisions/003-wall-clearance-and-wall-constraint.md)",
     "pbd_relaxation": "eps_P of (3.96)",
     "gradient_resolution": "no pressure force across directions a stencil does not resolve",
 }
@@ -82,7 +82,7 @@ def positive_stencil(case: dict) -> str:
 
 def density_source(case: dict) -> float:
     """divergence_damping.density_source "auto": 0.02 with a free surface, 0.05 for a confined flow.
-    Measured (docs/decisions/pbd-velocity-and-step.md): without the term the PBD leaves a falling
+    Measured (docs/decisions/001-pbd-velocity-density-source-and-step.md): without the term the PBD leaves a falling
     column compressed by 4-5 % (the 2D dam break's residual height 0.07 a low at every resolution);
     0.02 holds the volume within 0.2 % and the front and height within 0.03 a of the converged
     references, where 0.05 stirs the 3D still-water tank (1.7 % of sqrt(g H)); the confined
@@ -98,7 +98,7 @@ def auto_sound_speed(points, gravity) -> float:
     extent along gravity); 0 (incompressible) without gravity. sqrt(g H) is the scale of the flow
     speeds a column of height H reaches (a dam-break front runs at about 2 sqrt(g H)), so c_S is
     about three times the front speed. Measured on the Lobovsky 2D impact (H = 0.3 m, sqrt(g H) =
-    1.7 m/s; 10 runs each at 5 mm, docs/architecture.md): c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave
+    1.7 m/s; 10 runs each at 5 mm, docs/decisions/012-quasi-compressible-pressure-rows.md): c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave
     impact noise 48 / 34 / 43 / 45 / 55 / 95 Pa against 193 Pa incompressible; below 7.5 m/s the
     impulse falls and the step shrinks. auto gives 10.3 m/s there."""
     g = np.asarray(gravity, float)

@@ -1,4 +1,4 @@
-"""The ensemble script behind the impact-noise figures (docs/architecture.md, "Impact noise"):
+"""The ensemble script behind the impact-noise figures (docs/decisions/003-wall-clearance-and-wall-constraint.md, docs/decisions/014-impact-noise-remedies-not-kept.md):
 runs differ only by their initial velocity noise, and the solver settings of a variant reach
 the solver (a variant that differs gives a different run)."""
 import sys

@@ -1,4 +1,4 @@
-"""The measurement behind divergence_damping.wall_layers (docs/architecture.md): one step of
+"""The measurement behind divergence_damping.wall_layers (docs/decisions/007-no-damping-source-in-the-wall-band.md): one step of
 divergence damping, (I - lambda_F dt K) with K = D G L^-1, has negative eigenvalues at the walls of
 a box; with no damping source in the first layer they almost vanish."""
 import sys
@@ -20,6 +20,6 @@ def test_damping_is_anti_damped_at_walls_unless_the_first_layer_is_left_out():
     assert masked > -0.01  # measured -0.005
     assert np.linalg.eigvals(K).real.max() < 1.0 + 1e-9  # the bulk is damped, never over-corrected
     # the tangential divergence in the wall band: almost no negative eigenvalue either
-    # (measured -0.007), yet in the Lobovsky flow that source blew up (docs/architecture.md)
+    # (measured -0.007), yet in the Lobovsky flow that source blew up (docs/decisions/007-no-damping-source-in-the-wall-band.md)
     Kt, _ = ps.build(m, False, 1.0, tangential=True)
     assert -0.02 < np.linalg.eigvals(Kt).real.min() < 0

@@ -29,7 +29,7 @@ def test_still_water_2d_hydrostatic(tmp_path):
     rec = cases.still_water(tmp_path, 2, spacing=0.025, until=2.0)
     # The targets at Delta = H/20 after 2 s: pressure within 1 % of rho g h, spurious speed
     # below 1 % of sqrt(g H), volume within 0.5 % (measured 0.01 %, 0.00 %, 0.00 %: every row of
-    # the pressure equation is exact for the hydrostatic field, see docs/architecture.md)
+    # the pressure equation is exact for the hydrostatic field, see docs/decisions/005-exact-hydrostatics.md)
     assert rec["pressure_error_max"] < 0.01
     assert rec["spurious_speed_over_sqrt_gH"] < 0.01
     assert rec["volume_drift_max"] < 0.005

@@ -45,7 +45,7 @@ void FluidSolver<Dim, Real>::conserve_volume(Real dt) {
     // motion removes that velocity, down to rest; it only ever removes, so the zero-mean PBD
     // jitter becomes a drag that grows with resolution (a dam-break front 0.6 a behind at
     // T = 2.8). projection: u += dx / dt (position-based fluids); it turns the jitter into
-    // spray and delays a thin front's impact (docs/decisions/pbd-velocity-and-step.md).
+    // spray and delays a thin front's impact (docs/decisions/001-pbd-velocity-density-source-and-step.md).
     VecT& u = cloud_.velocity[i];
     if (st.pbd_velocity == PbdVelocity::projection) {
       u += shift / dt;

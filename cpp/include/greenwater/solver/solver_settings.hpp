@@ -14,7 +14,7 @@ enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
 /// What the PBD correction dx (§3.8.3) does to a point's velocity.
 /// keep: nothing (the correction moves points, not momentum); take_back: a correction against the
 /// motion removes that velocity, down to rest (biased: it drags the flow, measured in
-/// docs/decisions/pbd-velocity-and-step.md); projection: u += dx / dt, as position-based fluids.
+/// docs/decisions/001-pbd-velocity-density-source-and-step.md); projection: u += dx / dt, as position-based fluids.
 enum class PbdVelocity { keep = 0, take_back = 1, projection = 2 };
 
 struct SolverSettings {
@@ -35,7 +35,7 @@ struct SolverSettings {
   double cfl = 1.8;                 // eps_c of (3.86)
   // Delta_min / Delta of (3.100); 0 turns the pair bound off. Without it a 2D dam break takes 119
   // steps instead of 397 with the same front, but an impact is resolved too coarsely in time (the
-  // Lobovsky 2D pressure rise 15-45 ms late at 10 mm; docs/decisions/pbd-velocity-and-step.md).
+  // Lobovsky 2D pressure rise 15-45 ms late at 10 mm; docs/decisions/001-pbd-velocity-density-source-and-step.md).
   double min_distance = 0.4;
   // (3.100) also between a fluid point and the boundary points (its own projection included).
   // Off: a point's approach to a wall is stopped by the wall clearance (enforce_walls), not by the
@@ -54,24 +54,24 @@ struct SolverSettings {
   double max_error = 1e-6;          // relative residual
   // jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
   // (krylov/amg.hpp), rebuilt every step; auto: amg for systems with a Dirichlet point of at
-  // least 10k rows in 2D and 50k in 3D, jacobi otherwise (measured, docs/architecture.md: 2D x1.68
+  // least 10k rows in 2D and 50k in 3D, jacobi otherwise (measured, docs/decisions/010-amg-preconditioner.md: 2D x1.68
   // at 20k and x2.48 at 80k points, x1.13 at 5k; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k); none
   std::string preconditioner = "auto";
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
   // pressure force (3.10) only along directions the stencil resolves: moment eigenvalues below
-  // this fraction of the largest give no force (fluid_solver.cpp); 0: off
+  // this fraction of the largest give no force (momentum.cpp); 0: off
   double gradient_resolution = 1e-2;
   std::string positive_stencil = "none";  // §3.6.2 clamp on which rows: none | all | next_to_dirichlet (poisson.hpp)
 
   // ---- divergence damping (3.70), (3.75) ----
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
   double c_min = 0.0;               // m/s, floor of the damping speed
-  double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (fluid_solver.cpp)
+  double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (pressure_boundary.cpp)
   // Pressure propagation speed c_S (m/s, (3.69)) of the quasi-compressible interior rows
-  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (fluid_solver.cpp); 0: incompressible
+  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (pressure_equation.cpp); 0: incompressible
   double sound_speed = 0.0;
-  double density_source = 0.0;      // kappa of the density-error source (fluid_solver.cpp); 0: off
+  double density_source = 0.0;      // kappa of the density-error source (pressure_sources.cpp); 0: off
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (pressure_sources.cpp)
 
   // ---- free surface (§3.5) ----
@@ -90,7 +90,7 @@ struct SolverSettings {
   // layer of the flood fill (0.5 Delta) and outside its touching band (1.01 x, boundary_points.cpp),
   // so a layer resting there keeps its velocity. Measured: 0.4 let points press into the wall
   // (Lobovsky 2D, 5 mm, 5 runs: median impact noise 619 Pa; 251 Pa at 0.48); 0.499 made the resting
-  // layer 'touching' and stalled the cavity (20^2 rms 0.75 against 0.11) (docs/architecture.md)
+  // layer 'touching' and stalled the cavity (20^2 rms 0.75 against 0.11) (docs/decisions/003-wall-clearance-and-wall-constraint.md)
   double wall_clearance = 0.48;
 
   // ---- position-based volume conservation (§3.8.3) ----
@@ -98,7 +98,7 @@ struct SolverSettings {
   double pbd_radius = 1.6;          // h_P / Delta
   double compression = 1.0;
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
-  PbdVelocity pbd_velocity = PbdVelocity::keep;  // what the correction does to the velocity (fluid_solver.cpp)
+  PbdVelocity pbd_velocity = PbdVelocity::keep;  // what the correction does to the velocity (volume_conservation.cpp)
   bool pbd_two_sided = false;       // points with no free surface within h: expansion corrected too
 
   // ---- domain: points outside [lo, hi] are removed (step 15 of §4.1) ----
