@@ -514,6 +514,12 @@ def measures(record: dict) -> None:
                 e = compare.surge_front_error(T, Z, Tr, Zr, T_max=3.0)
                 m["martin_moyce_rms"] = e["rms"]
                 m["martin_moyce_points"] = e["n_points"]
+                # against the converged interFoam run at 320^2 cells in this geometry (T = 0.4-2.8,
+                # cases/dam_break_2d/reference/README.md)
+                from greenwater.validation import cases as validation_cases
+
+                m["converged_front_rms"] = validation_cases.converged_error(T, Z, "interFoam", "front")
+                m["converged_height_rms"] = validation_cases.converged_error(T, Hh, "interFoam", "height")
         else:
             t = np.asarray(s.get("t") or [], float)
             if len(t) > 1 and t[-1] > LOBOVSKY_WINDOW[0]:

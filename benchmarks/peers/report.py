@@ -24,7 +24,8 @@ COLUMNS = [
 ]
 MEASURES = {
     "dam_break": ["x_front_T1", "x_front_T2", "x_front_T3", "x_front_final", "height_T1", "height_T2",
-                  "height_final", "martin_moyce_rms", "max_sample_gap_T"],
+                  "height_final", "converged_front_rms", "converged_height_rms", "martin_moyce_rms",
+                  "max_sample_gap_T"],
     "lobovsky": ["sensor1_peak_Pa", "sensor1_t_peak_s", "sensor1_impulse_Pa_s", "sensor2_peak_Pa",
                  "sensor2_t_peak_s", "sensor2_impulse_Pa_s", "sensor2_inside_band_fraction"],
 }
@@ -93,6 +94,10 @@ def chart_front(recs: list, out: Path) -> Path | None:
         from greenwater.validation import reference as ref
         Tr, Zr = ref.martin_moyce_surge_front()
         ax.plot(Tr, Zr, "ko", ms=4, label="Martin & Moyce 1952 (table 2)")
+        from greenwater.validation import cases as validation_cases
+
+        c = validation_cases.converged_reference("interFoam")
+        ax.plot(c["T"], c["front"], "k-", lw=2.5, alpha=0.35, label="converged: interFoam 320² cells")
     except Exception:  # noqa: BLE001 - the chart is still useful without the experiment
         pass
     ax.set_xlabel("T = t sqrt(2g/a)")

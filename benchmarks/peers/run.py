@@ -137,7 +137,7 @@ def main(argv=None) -> int:
             if v is not None:
                 summary.append(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}")
         msr = rec.get("measures") or {}
-        for k in ("x_front_final", "height_final", "martin_moyce_rms", "sensor1_peak_Pa", "sensor1_impulse_Pa_s",
+        for k in ("x_front_final", "height_final", "converged_front_rms", "converged_height_rms", "martin_moyce_rms", "sensor1_peak_Pa", "sensor1_impulse_Pa_s",
                   "sensor2_peak_Pa", "sensor2_inside_band_fraction"):
             if msr.get(k) is not None:
                 summary.append(f"{k}={msr[k]:.4g}")
