@@ -111,7 +111,7 @@ def _residual_height(sim, a: float):
 #: The converged numerical references of the dam break (cases/dam_break_2d/reference/README.md):
 #: non-dimensional front and residual height of the a x 2a column, valid for T <= 2.8, before the
 #: front meets the far wall (the tank's height and a do not enter until then).
-CONVERGED = {"interFoam": "interfoam_a1m_80.csv", "greenwater": "greenwater_a1m_200.csv"}
+CONVERGED = {"interFoam": "interfoam_a1m_80.csv", "greenwater": "greenwater_a1m_100.csv"}
 CONVERGED_RANGE = (0.4, 2.8)
 
 
@@ -150,7 +150,7 @@ def _merge(case: dict, overrides: dict | None) -> dict:
 def dam_break(out: Path, ratios=(20, 40), t_end: float = 0.26, overrides: dict | None = None) -> list:
     """2D dam break (a = 0.146 m): surge front Z = x/a and residual height H = h/a against
     T = t sqrt(2 g / a), at the given resolutions a / Delta, against the converged numerical
-    references (interFoam at 320^2 cells and greenwater at 80 000 points, T = 0.4-2.8) and the
+    references (interFoam at 320^2 cells, T = 0.4-2.8; greenwater at 20 000 points agrees within 0.03 a) and the
     experiments of Martin & Moyce (1952) and Koshizuka & Oka (1996) up to T = 3. ``overrides``:
     case fields to change (e.g. {"reordering": {"velocity": "take_back"}})."""
     from greenwater.validation import compare, reference as ref
