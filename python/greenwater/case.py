@@ -293,21 +293,18 @@ class _Validator:
             return None
         return self.choice(path, x, ("cpu", "auto"))
 
-    def number_or_auto(self, path, x):
+    def number_or_auto(self, path, x, what="a number >= 0", unit=""):
+        """A number >= 0 or the string "auto"; ``what`` names the number in the error."""
         if x == "auto":
             return x
         if isinstance(x, str):
-            self.error(path, f'expected a number >= 0 or "auto", got {_show(x)}')
+            self.error(path, f'expected {what} or "auto", got {_show(x)}')
             return None
-        return self.number(path, x, ge=0)
+        return self.number(path, x, ge=0, unit=unit)
 
     def sound_speed(self, path, x):
-        if x == "auto":
-            return x
-        if isinstance(x, str):
-            self.error(path, f'expected a speed in m/s (>= 0, 0 for incompressible) or "auto", got {_show(x)}')
-            return None
-        return self.number(path, x, ge=0, unit="m/s; 0 for incompressible, or \"auto\"")
+        return self.number_or_auto(path, x, "a speed in m/s (>= 0, 0 for incompressible)",
+                                   unit="m/s; 0 for incompressible, or \"auto\"")
 
     def optional_positive(self, path, x, unit=""):
         return None if x is None else self.number(path, x, gt=0, unit=unit)

@@ -107,7 +107,6 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
     dt = Real(max_dt);
     rep.dt_limit = "end";
   }
-  state_.dt = dt;
   viscous_term();  // step 8
   pressure_sources(dt);  // step 9
   pressure_boundary_conditions();

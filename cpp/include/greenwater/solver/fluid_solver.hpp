@@ -51,12 +51,11 @@ enum class Phase : int {
 const char* phase_name(Phase p);
 
 /// What the phases of one step hand each other (thesis §4.1), rebuilt every step: the operators
-/// on this step's cloud, the step, the viscous term, the pressure equation and its solution's
+/// on this step's cloud, the viscous term, the pressure equation and its solution's
 /// gradient. Indices run over the whole cloud (fluid points, then boundary points) unless noted.
 template <int Dim, class Real>
 struct StepState {
   using VecT = Vec<Dim, Real>;
-  Real dt = 0;
   LaplacianWeighting weighting;
   std::unique_ptr<Operators<Dim, Real>> operators;
   std::vector<VecT> viscous;                     // lap u of (3.36), capped where nearly degenerate
