@@ -21,22 +21,16 @@ import json
 import numpy as np
 
 import greenwater as gw
-import greenwater.simulation as simulation
 from greenwater.validation import cases
 
-FREE_SURFACE = 5  # simulation.KINDS
+FREE_SURFACE = 5  # greenwater.simulation.KINDS
 TANK_LENGTH = 1.61
 
 
 def step_events(spacing: float, seed: int, settings: dict, start: float, end: float, box: float = 0.03) -> list:
     case = cases.load("lobovsky_2d")
     case["resolution"]["spacing"] = spacing
-    base = simulation.solver_settings
-    simulation.solver_settings = lambda c: {**base(c), **settings}
-    try:
-        sim = gw.Simulation(case, name="impact_events")
-    finally:
-        simulation.solver_settings = base
+    sim = gw.Simulation(case, name="impact_events", core_settings=settings)
     if seed:
         sim.set_velocities(np.random.default_rng(seed).normal(0.0, 1e-4, np.asarray(sim.positions).shape))
     while sim.time < start:
@@ -69,7 +63,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spacing", type=float, default=0.005)
     ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--settings", default="{}", help="solver settings merged into the defaults (solver_settings.hpp names)")
+    ap.add_argument("--settings", default="{}", help="solver settings applied over the case's (names of _core.SolverSettings; enums as their names)")
     ap.add_argument("--start", type=float, default=0.415)
     ap.add_argument("--end", type=float, default=0.50)
     a = ap.parse_args(argv)

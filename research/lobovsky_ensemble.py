@@ -5,7 +5,7 @@ script runs the Lobovsky H = 300 mm case (thesis §5.4.2) N times, the runs diff
 initial velocity noise of 1e-4 m/s (run 0 has none), and prints the medians (and ranges) of
 sensor 1's noise (`compare.signal_noise` over 0.43-0.50 s: rms off a 2 ms running mean), oscillation
 index and impulse over 0.35-0.6 s. Variants are JSON objects: case sections merged into the case,
-plus "settings" merged into the solver settings (names of `solver_settings.hpp`).
+plus "settings" applied over the solver settings (core_settings: names of `_core.SolverSettings`).
 
     python research/lobovsky_ensemble.py [--spacing 0.005] [--runs 5] \
         [--variant NAME JSON] ...
@@ -25,7 +25,6 @@ import time
 import numpy as np
 
 import greenwater as gw
-import greenwater.simulation as simulation
 from greenwater.validation import cases, compare
 
 
@@ -35,22 +34,17 @@ def run_once(spacing: float, variant: dict, seed: int) -> dict | None:
     for section, values in variant.items():
         if section != "settings":
             case.setdefault(section, {}).update(values)
-    base = simulation.solver_settings
-    simulation.solver_settings = lambda c: {**base(c), **variant.get("settings", {})}
+    sim = gw.Simulation(case, name="lobovsky_ensemble", core_settings=variant.get("settings", {}))
+    u = np.zeros_like(np.asarray(sim.positions))
+    if seed:
+        u += np.random.default_rng(seed).normal(0.0, 1e-4, u.shape)
+    sim.set_velocities(u)
+    t0 = time.perf_counter()
     try:
-        sim = gw.Simulation(case, name="lobovsky_ensemble")
-        u = np.zeros_like(np.asarray(sim.positions))
-        if seed:
-            u += np.random.default_rng(seed).normal(0.0, 1e-4, u.shape)
-        sim.set_velocities(u)
-        t0 = time.perf_counter()
-        try:
-            sim.run(until=0.6, progress=False)
-        except RuntimeError as e:
-            print(f"  run {seed}: stopped ({e})", flush=True)
-            return None
-    finally:
-        simulation.solver_settings = base
+        sim.run(until=0.6, progress=False)
+    except RuntimeError as e:
+        print(f"  run {seed}: stopped ({e})", flush=True)
+        return None
     t, p = np.asarray(sim.probes["time"]), np.asarray(sim.probes["p0"])
     stats = compare.pressure_peak_and_impulse(t, p, (0.35, 0.6))
     p2 = np.asarray(sim.probes["p1"])

@@ -14,6 +14,7 @@ namespace py = pybind11;
 namespace gw::bindings {
 void bind_operators(py::module_& m);
 void bind_poisson(py::module_& m);
+void bind_settings(py::module_& m);
 void bind_solver(py::module_& m);
 }
 
@@ -61,5 +62,6 @@ PYBIND11_MODULE(_core, m) {
 
   gw::bindings::bind_operators(m);
   gw::bindings::bind_poisson(m);
+  gw::bindings::bind_settings(m);
   gw::bindings::bind_solver(m);
 }

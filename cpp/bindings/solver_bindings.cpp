@@ -1,6 +1,7 @@
 // Bindings of the geometry (patches, flood fill) and the flow solver as _core.Patch{2,3}{f,d},
-// _core.flood_fill{2,3}{f,d} and _core.FluidSolver{2,3}{f,d}. The Python layer
-// (python/greenwater/simulation.py, geometry.py) validates the case and builds these.
+// _core.flood_fill{2,3}{f,d} and _core.FluidSolver{2,3}{f,d} (constructed from a
+// _core.SolverSettings, settings_bindings.cpp). The Python layer (python/greenwater/simulation.py,
+// settings.py, geometry.py) validates the case and builds these.
 #include <pybind11/stl.h>
 
 #include "greenwater/flood_fill.hpp"
@@ -39,90 +40,6 @@ PatchType patch_type(const std::string& t) {
   if (t == "solid") return PatchType::solid;
   if (t == "free_surface") return PatchType::free_surface;
   throw py::value_error("patch type must be 'solid' or 'free_surface', got '" + t + "'");
-}
-
-template <class T>
-T get(const py::dict& d, const char* key, T fallback) {
-  return d.contains(key) ? d[key].cast<T>() : fallback;
-}
-
-/// Every solver setting the case layer may pass (SolverSettings, solver_settings.hpp).
-const char* const known[] = {"spacing", "compact_radius", "density", "viscosity", "gravity", "velocity_scheme",
-                                "position_order", "fixed_time_step", "time_step", "cfl", "min_distance",
-                                "max_time_step", "initial_time_step", "max_growth", "solver", "max_iterations",
-                                "max_error", "preconditioner", "diagonal_shift", "lambda_laplacian", "lambda_c", "c_min",
-                                "lambda_b", "detect_free_surface", "free_surface_threshold", "scan_radius", "free_surface_offset", "projection_distance",
-                                "merge_distance", "wall_clearance", "pbd_iterations", "pbd_radius", "compression",
-                                "pbd_relaxation", "pbd_velocity", "viscous_safety", "density_source", "sound_speed", "wall_damping_layers", "positive_stencil", "gradient_resolution", "pbd_two_sided", "time_step_wall_pairs", "domain_lo", "domain_hi"};
-
-SolverSettings settings_of(const py::dict& d) {
-  SolverSettings s;
-
-  for (auto item : d) {
-    const std::string k = py::str(item.first);
-    if (std::find_if(std::begin(known), std::end(known), [&](const char* n) { return k == n; }) == std::end(known))
-      throw py::key_error("unknown solver setting '" + k + "'");
-  }
-  s.spacing = get(d, "spacing", s.spacing);
-  s.compact_radius = get(d, "compact_radius", s.compact_radius);
-  s.density = get(d, "density", s.density);
-  s.viscosity = get(d, "viscosity", s.viscosity);
-  if (d.contains("gravity")) {
-    const auto g = d["gravity"].cast<std::vector<double>>();
-    for (std::size_t a = 0; a < g.size() && a < 3; ++a) s.gravity[a] = g[a];
-    for (std::size_t a = g.size(); a < 3; ++a) s.gravity[a] = 0;
-  }
-  s.velocity_scheme = static_cast<VelocityScheme>(get(d, "velocity_scheme", static_cast<int>(s.velocity_scheme)));
-  s.position_order = get(d, "position_order", s.position_order);
-  s.fixed_time_step = get(d, "fixed_time_step", s.fixed_time_step);
-  s.time_step = get(d, "time_step", s.time_step);
-  s.cfl = get(d, "cfl", s.cfl);
-  s.min_distance = get(d, "min_distance", s.min_distance);
-  s.max_time_step = get(d, "max_time_step", s.max_time_step);
-  s.initial_time_step = get(d, "initial_time_step", s.initial_time_step);
-  s.max_growth = get(d, "max_growth", s.max_growth);
-  s.solver = get(d, "solver", s.solver);
-  s.max_iterations = get(d, "max_iterations", s.max_iterations);
-  s.max_error = get(d, "max_error", s.max_error);
-  s.preconditioner = get(d, "preconditioner", s.preconditioner);
-  s.diagonal_shift = get(d, "diagonal_shift", s.diagonal_shift);
-  s.lambda_laplacian = get(d, "lambda_laplacian", s.lambda_laplacian);
-  s.lambda_c = get(d, "lambda_c", s.lambda_c);
-  s.c_min = get(d, "c_min", s.c_min);
-  s.lambda_b = get(d, "lambda_b", s.lambda_b);
-  s.free_surface_threshold = get(d, "free_surface_threshold", s.free_surface_threshold);
-  s.scan_radius = get(d, "scan_radius", s.scan_radius);
-  s.detect_free_surface = get(d, "detect_free_surface", s.detect_free_surface);
-  s.free_surface_offset = get(d, "free_surface_offset", s.free_surface_offset);
-  s.projection_distance = get(d, "projection_distance", s.projection_distance);
-  s.merge_distance = get(d, "merge_distance", s.merge_distance);
-  s.wall_clearance = get(d, "wall_clearance", s.wall_clearance);
-  s.gradient_resolution = get(d, "gradient_resolution", s.gradient_resolution);
-  s.pbd_iterations = get(d, "pbd_iterations", s.pbd_iterations);
-  s.pbd_radius = get(d, "pbd_radius", s.pbd_radius);
-  s.compression = get(d, "compression", s.compression);
-  s.pbd_relaxation = get(d, "pbd_relaxation", s.pbd_relaxation);
-  s.pbd_velocity = static_cast<PbdVelocity>(get(d, "pbd_velocity", static_cast<int>(s.pbd_velocity)));
-  s.time_step_wall_pairs = get(d, "time_step_wall_pairs", s.time_step_wall_pairs);
-  s.viscous_safety = get(d, "viscous_safety", s.viscous_safety);
-  s.density_source = get(d, "density_source", s.density_source);
-  s.sound_speed = get(d, "sound_speed", s.sound_speed);
-  s.wall_damping_layers = get(d, "wall_damping_layers", s.wall_damping_layers);
-  s.positive_stencil = get(d, "positive_stencil", s.positive_stencil);
-  try {
-    parse_positive_stencil(s.positive_stencil);
-  } catch (const std::invalid_argument& e) {
-    throw py::value_error(std::string("positive_stencil: ") + e.what());
-  }
-  s.pbd_two_sided = get(d, "pbd_two_sided", s.pbd_two_sided);
-  if (d.contains("domain_lo") && d.contains("domain_hi") && !d["domain_lo"].is_none()) {
-    const auto lo = d["domain_lo"].cast<std::vector<double>>();
-    const auto hi = d["domain_hi"].cast<std::vector<double>>();
-    s.has_domain = true;
-    for (std::size_t a = 0; a < lo.size() && a < 3; ++a) s.domain_lo[a] = lo[a];
-    for (std::size_t a = 0; a < hi.size() && a < 3; ++a) s.domain_hi[a] = hi[a];
-  }
-  return s;
 }
 
 template <int Dim, class Real>
@@ -217,7 +134,7 @@ void bind(py::module_& m, const std::string& suffix) {
         py::arg("patches"), py::arg("spacing"), py::arg("lo"), py::arg("hi"), py::arg("flood_points"));
 
   py::class_<S>(m, ("FluidSolver" + suffix).c_str())
-      .def(py::init([](const py::dict& settings, const std::vector<P>& patches, const std::vector<py::tuple>& walls,
+      .def(py::init([](const SolverSettings& settings, const std::vector<P>& patches, const std::vector<py::tuple>& walls,
                        const py::array& points, const py::array& initial_velocity) {
              std::vector<WallCondition<Dim, Real>> w;
              for (const auto& t : walls) {
@@ -228,7 +145,7 @@ void bind(py::module_& m, const std::string& suffix) {
                w.push_back(c);
              }
              const auto iv = points_of<Dim, Real>(initial_velocity.attr("reshape")(1, Dim), "initial_velocity");
-             return std::make_unique<S>(settings_of(settings), patches, std::move(w), points_of<Dim, Real>(points, "points"),
+             return std::make_unique<S>(settings, patches, std::move(w), points_of<Dim, Real>(points, "points"),
                                         iv[0]);
            }),
            py::arg("settings"), py::arg("patches"), py::arg("walls"), py::arg("points"), py::arg("initial_velocity"))
@@ -258,6 +175,8 @@ void bind(py::module_& m, const std::string& suffix) {
              return d;
            },
            py::arg("max_dt") = std::numeric_limits<double>::infinity())
+      .def_property_readonly("settings", [](const S& s) { return s.settings(); },
+                             "A copy of the settings in use, the unset ones resolved")
       .def_property_readonly("time", &S::time)
       .def_property_readonly("steps", &S::steps)
       .def_property_readonly("fluid_size", &S::fluid_size)
@@ -298,8 +217,6 @@ void bind(py::module_& m, const std::string& suffix) {
 }  // namespace
 
 void bind_solver(py::module_& m) {
-  m.def("solver_setting_names", [] { return std::vector<std::string>(std::begin(known), std::end(known)); },
-        "The names of the solver settings the core accepts (SolverSettings).");
   bind<2, float>(m, "2f");
   bind<2, double>(m, "2d");
   bind<3, float>(m, "3f");

@@ -133,25 +133,30 @@ import numbers
 import operator
 import os
 
+from greenwater.settings import case_default
+
 __all__ = ["CASE_DEFAULTS", "CaseError", "load_case", "validate_case"]
 
 REQUIRED = object()  # marks a field that has no default
 
 # Section -> field -> default; None means "absent"; "zeros"/"gravity" depend on `dimensions`.
+# The numerical fields' defaults are the core's (settings.case_default reads _core.SolverSettings).
+_N = case_default
 CASE_DEFAULTS = {
     "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
          "gravity": "gravity", "end_time": None},
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
-    "pressure_solver": {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6, "preconditioner": "auto", "positive_stencil": "auto"},
-    "integration": {"velocity": 2, "position": 2},
-    "integration.time_step": {"mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False,
-                              "max": None, "initial": None, "viscous": 0.25},
+    "pressure_solver": {k: _N("pressure_solver", k) for k in
+                        ("solver", "max_iterations", "max_error", "preconditioner", "positive_stencil")},
+    "integration": {k: _N("integration", k) for k in ("velocity", "position")},
+    "integration.time_step": {k: _N("integration", "time_step", k) for k in
+                              ("mode", "fixed", "cfl", "min_distance", "wall_pairs", "max", "initial", "viscous")},
     "domain": {"min": None, "max": None},
-    "resolution": {"spacing": REQUIRED, "compact_radius": 2.4},
-    "reordering": {"iterations": 7, "radius": 1.6, "compression": 1.0, "velocity": "keep", "two_sided": False},
-    "free_surface": {"detect": True, "threshold": 0.5, "scan_radius": 0.8},
-    "divergence_damping": {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",
-                           "sound_speed": "auto"},
+    "resolution": {"spacing": REQUIRED, "compact_radius": _N("resolution", "compact_radius")},
+    "reordering": {k: _N("reordering", k) for k in ("iterations", "radius", "compression", "velocity", "two_sided")},
+    "free_surface": {k: _N("free_surface", k) for k in ("detect", "threshold", "scan_radius")},
+    "divergence_damping": {k: _N("divergence_damping", k) for k in
+                           ("lambda_c", "c_min", "lambda_b", "wall_layers", "density_source", "sound_speed")},
     "output": {"directory": None, "interval": None, "probes_every_step": True},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},

@@ -22,6 +22,7 @@ import numpy as np
 from greenwater import _core
 from greenwater.case import CaseError, load_case, validate_case
 from greenwater.geometry import build_patch, flood_fill, world_bounds
+from greenwater.settings import solver_settings
 
 #: Point kinds written to the ``kind`` output field (thesis table 2.1, §3.5).
 KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "free_surface"}
@@ -30,106 +31,30 @@ _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "fre
                "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
 
 
-#: Core settings with no case field, kept at the core's defaults (solver_settings.hpp), and why.
-#: tests/python/test_settings_schema.py checks that every core setting is either filled from a
-#: case field by solver_settings() or listed here.
-INTERNAL_SETTINGS = {
-    "max_growth": "dt grows by at most 1.25 per step: keeps BDF2's step ratio bounded",
-    "diagonal_shift": "eps_ii of §3.6.2, only fixes a singular system's constant",
-    "lambda_laplacian": "lambda_L of (3.59), 1: the thesis's Neumann rows",
-    "free_surface_offset": "the surface lies Delta/2 beyond the outermost points (each stands for a cell)",
-    "projection_distance": "fluid points within Delta of a wall get a boundary point",
-    "merge_distance": "boundary points closer than 0.3 Delta to an earlier one are dropped",
-    "wall_clearance": "fluid points are kept 0.48 Delta off walls (docs/decisions/003-wall-clearance-and-wall-constraint.md)",
-    "pbd_relaxation": "eps_P of (3.96)",
-    "gradient_resolution": "no pressure force across directions a stencil does not resolve",
-}
-
-
-def solver_settings(case: dict) -> dict:
-    """The core solver's settings from a validated case."""
-    integ, ts = case["integration"], case["integration"]["time_step"]
-    ps, pbd = case["pressure_solver"], case["reordering"]
-    s = dict(
-        spacing=case["resolution"]["spacing"], compact_radius=case["resolution"]["compact_radius"],
-        density=case["fluid"]["density"], viscosity=case["fluid"]["viscosity"], gravity=list(case["gravity"]),
-        velocity_scheme=integ["velocity"], position_order=integ["position"],
-        fixed_time_step=ts["mode"] == "fixed", time_step=ts["fixed"] or 0.0, cfl=ts["cfl"],
-        min_distance=ts["min_distance"], time_step_wall_pairs=ts["wall_pairs"], viscous_safety=ts["viscous"], max_time_step=ts["max"] if ts["max"] else math.inf,
-        initial_time_step=ts["initial"] or 0.0,
-        solver=ps["solver"], max_iterations=ps["max_iterations"], max_error=ps["max_error"],
-        preconditioner=ps["preconditioner"], positive_stencil=positive_stencil(case),
-        lambda_c=case["divergence_damping"]["lambda_c"], c_min=case["divergence_damping"]["c_min"],
-        lambda_b=case["divergence_damping"]["lambda_b"], wall_damping_layers=case["divergence_damping"]["wall_layers"],
-        density_source=density_source(case),
-        **({} if case["divergence_damping"]["sound_speed"] == "auto" else {"sound_speed": case["divergence_damping"]["sound_speed"]}),
-        detect_free_surface=case["free_surface"]["detect"], free_surface_threshold=case["free_surface"]["threshold"], scan_radius=case["free_surface"]["scan_radius"],
-        pbd_iterations=pbd["iterations"], pbd_radius=pbd["radius"], compression=pbd["compression"], pbd_velocity=("keep", "take_back", "projection").index(pbd["velocity"]),
-        pbd_two_sided=pbd["two_sided"],
-    )
-    if case["domain"]["min"] is not None and case["domain"]["max"] is not None:
-        s["domain_lo"], s["domain_hi"] = list(case["domain"]["min"]), list(case["domain"]["max"])
-    return s
-
-
-def positive_stencil(case: dict) -> str:
-    """pressure_solver.positive_stencil "auto": "all" for a confined flow, "none" with a free surface."""
-    v = case["pressure_solver"]["positive_stencil"]
-    if v == "auto":
-        return "none" if case["free_surface"]["detect"] else "all"
-    return v
-
-
-def density_source(case: dict) -> float:
-    """divergence_damping.density_source "auto": 0.02 with a free surface, 0.05 for a confined flow.
-    Measured (docs/decisions/001-pbd-velocity-density-source-and-step.md): without the term the PBD leaves a falling
-    column compressed by 4-5 % (the 2D dam break's residual height 0.07 a low at every resolution);
-    0.02 holds the volume within 0.2 % and the front and height within 0.03 a of the converged
-    references, where 0.05 stirs the 3D still-water tank (1.7 % of sqrt(g H)); the confined
-    cavity's cloud collapses without the term and is closest to Ghia's profiles at 0.05."""
-    k = case["divergence_damping"]["density_source"]
-    if k == "auto":
-        return 0.02 if case["free_surface"]["detect"] else 0.05
-    return float(k)
-
-
-def auto_sound_speed(points, gravity) -> float:
-    """divergence_damping.sound_speed "auto": c_S = 6 sqrt(g H), H the fluid's initial height (its
-    extent along gravity); 0 (incompressible) without gravity. sqrt(g H) is the scale of the flow
-    speeds a column of height H reaches (a dam-break front runs at about 2 sqrt(g H)), so c_S is
-    about three times the front speed. Measured on the Lobovsky 2D impact (H = 0.3 m, sqrt(g H) =
-    1.7 m/s; 10 runs each at 5 mm, docs/decisions/012-quasi-compressible-pressure-rows.md): c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave
-    impact noise 48 / 34 / 43 / 45 / 55 / 95 Pa against 193 Pa incompressible; below 7.5 m/s the
-    impulse falls and the step shrinks. auto gives 10.3 m/s there."""
-    g = np.asarray(gravity, float)
-    gn = float(np.linalg.norm(g))
-    if gn == 0 or len(points) == 0:
-        return 0.0
-    z = np.asarray(points, float) @ (-g[: np.asarray(points).shape[1]] / gn)
-    return 6.0 * math.sqrt(gn * float(z.max() - z.min()))
-
-
 class Simulation:
     """One case, ready to run. See the module docstring."""
 
-    def __init__(self, case: dict | None = None, *, base_dir=".", name: str | None = None, **fields):
+    def __init__(self, case: dict | None = None, *, base_dir=".", name: str | None = None,
+                 core_settings: dict | None = None, **fields):
+        """``core_settings``: settings of ``greenwater._core.SolverSettings`` (by name) applied over
+        those the case gives, for studies of the internal settings (greenwater.settings)."""
         raw = dict(case or {})
         raw.update(fields)
         if name is not None:
             raw["name"] = name
         self.case = validate_case(raw, base_dir=base_dir, default_name=raw.get("name", "case"))
-        self._setup()
+        self._setup(core_settings)
 
     @classmethod
-    def from_file(cls, path) -> "Simulation":
+    def from_file(cls, path, core_settings: dict | None = None) -> "Simulation":
         """Reads and validates a JSON case file (errors name the file and the field)."""
         self = cls.__new__(cls)
         self.case = load_case(path)
-        self._setup()
+        self._setup(core_settings)
         return self
 
     # ---- set-up -----------------------------------------------------------------------------------------
-    def _setup(self):
+    def _setup(self, core_settings=None):
         c = self.case
         self.dimensions = d = c["dimensions"]
         self.dtype = np.float32 if c["precision"] == "single" else np.float64
@@ -159,14 +84,14 @@ class Simulation:
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
                  for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
-        settings = solver_settings(c)
-        settings.setdefault("sound_speed", auto_sound_speed(points, c["gravity"]))
-        self.sound_speed = settings["sound_speed"]
         try:
-            self._solver = cls(settings, [p for _, p in solids], walls, points,
+            self._solver = cls(solver_settings(c, core_settings), [p for _, p in solids], walls, points,
                                np.asarray(c["fluid"]["initial_velocity"], self.dtype))
         except ValueError as e:
             raise CaseError([str(e)]) from None
+        # the settings the solver runs with, "auto" resolved (divergence_damping.sound_speed: 6 sqrt(g H))
+        self.settings = self._solver.settings
+        self.sound_speed = float(self.settings.sound_speed)
         self.probe_names = list(c["probe_names"])
         self.wave_probe_names = list(c["wave_probe_names"])
         self._probe_points = np.asarray(c["probes"], self.dtype).reshape(-1, d)

@@ -145,7 +145,7 @@ double hydrostatic_error(const std::string& positive_stencil) {
   Tank t = still_tank(d);
   SolverSettings s;
   s.spacing = d;
-  s.positive_stencil = positive_stencil;
+  s.positive_stencil = parse_positive_stencil(positive_stencil);
   FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
   solver.step();
   const auto& c = solver.cloud();

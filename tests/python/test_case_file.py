@@ -292,30 +292,31 @@ def test_positive_stencil_choice_names_the_field():
 
 
 def test_wall_pairs_reach_the_solver_settings():
-    from greenwater.simulation import solver_settings
-    assert solver_settings(validate_case(case_2d()))["time_step_wall_pairs"] is False
+    from greenwater.settings import solver_settings
+    assert solver_settings(validate_case(case_2d())).time_step_wall_pairs is False
     raw = case_2d()
     part(raw, "integration").update(time_step={"wall_pairs": True})
-    assert solver_settings(validate_case(raw))["time_step_wall_pairs"] is True
+    assert solver_settings(validate_case(raw)).time_step_wall_pairs is True
 
 
 def test_sound_speed_reaches_the_solver():
-    # "auto" is resolved from the flood-filled fluid: 6 sqrt(g H), H the fluid's height; a number
-    # (0: incompressible) is passed as given; no gravity gives 0
+    # "auto" leaves the setting unset and the solver resolves it from the flood-filled fluid:
+    # 6 sqrt(g H), H the fluid's extent along gravity; a number (0: incompressible) is passed as
+    # given; no gravity gives 0
     import math
     import greenwater as gw
-    from greenwater.simulation import auto_sound_speed, solver_settings
-    assert "sound_speed" not in solver_settings(validate_case(case_2d()))
+    from greenwater.settings import solver_settings
+    assert solver_settings(validate_case(case_2d())).sound_speed is None
     raw = case_2d()
     part(raw, "divergence_damping").update(sound_speed=12.5)
-    assert solver_settings(validate_case(raw))["sound_speed"] == 12.5
-    pts = np.array([[0.0, 0.0], [0.3, 0.0], [0.1, 0.25]])
-    assert auto_sound_speed(pts, [0.0, -9.81]) == pytest.approx(6 * math.sqrt(9.81 * 0.25))
-    assert auto_sound_speed(pts, [-9.81, 0.0]) == pytest.approx(6 * math.sqrt(9.81 * 0.3))
-    assert auto_sound_speed(pts, [0.0, 0.0]) == 0.0
+    assert solver_settings(validate_case(raw)).sound_speed == 12.5
+    assert gw.Simulation(raw, name="given").sound_speed == 12.5
+    for gravity, axis in (([0.0, -9.81], 1), ([-9.81, 0.0], 0)):
+        sim = gw.Simulation(case_2d(), name="auto", gravity=gravity)
+        z = np.asarray(sim.positions, float)[:, axis]
+        assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-12)
+    assert gw.Simulation(case_2d(), name="still", gravity=[0.0, 0.0]).sound_speed == 0.0
     sim = gw.Simulation(case_2d(), name="auto")
-    z = np.asarray(sim.positions)[:, 1]
-    assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())))
     assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed
     sim.step()
     assert 0 <= sim.summary(1.0, 1)["max_speed_over_sound_speed"] < 0.1  # released from rest

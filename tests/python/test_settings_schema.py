@@ -1,12 +1,18 @@
-"""One settings schema: every numerical case field reaches the core's settings, and every core
-setting is either filled from a case field or listed as internal (simulation.INTERNAL_SETTINGS)."""
+"""One settings schema: every numerical case field reaches the core's settings, every core
+setting is either filled from a case field or listed as internal (settings.INTERNAL_SETTINGS),
+the defaults are the core's, and the settings are typed."""
 import copy
+import json
+import math
+import re
 
 import pytest
 
+import greenwater.case
 from greenwater import _core
 from greenwater.case import CASE_DEFAULTS, validate_case
-from greenwater.simulation import INTERNAL_SETTINGS, solver_settings
+from greenwater.settings import (CASE_FIELDS, DOMAIN_FIELDS, INTERNAL_SETTINGS, _CASE_OWN_DEFAULTS, case_default,
+                                 solver_settings)
 
 BASE = {
     "dimensions": 2, "end_time": 1.0,
@@ -87,6 +93,7 @@ def with_field(path, value):
 
 def test_every_case_field_is_accounted_for():
     fields = set(case_fields())
+    assert set(ALTERNATIVES) == set(CASE_FIELDS) | set(DOMAIN_FIELDS)
     assert fields == set(ALTERNATIVES) | PYTHON_ONLY, fields ^ (set(ALTERNATIVES) | PYTHON_ONLY)
 
 
@@ -95,13 +102,90 @@ def test_each_numerical_field_reaches_the_core(path):
     base = solver_settings(validate_case(copy.deepcopy(BASE)))
     changed = solver_settings(validate_case(with_field(path, ALTERNATIVES[path])))
     assert changed != base, f"{'.'.join(path)} does not change the solver settings"
-    assert set(changed) <= set(_core.solver_setting_names())
 
 
 def test_every_core_setting_has_a_case_field_or_is_internal():
-    full = with_field(("domain", "min"), ("box", None))
-    full["divergence_damping"] = {"sound_speed": 12.0}
-    from_case = set(solver_settings(validate_case(full)))
-    known = set(_core.solver_setting_names())
+    known = set(_core.SolverSettings.fields())
+    from_case = {f.setting for f in CASE_FIELDS.values()} | {"domain"}
     assert known == from_case | set(INTERNAL_SETTINGS), known ^ (from_case | set(INTERNAL_SETTINGS))
     assert not from_case & set(INTERNAL_SETTINGS)
+    assert len(known) == len(_core.SolverSettings.fields())  # no name twice
+
+
+def test_the_defaults_are_the_cores():
+    # a case that gives only the required fields runs with the core's default settings, except the
+    # physical fields the case itself defines (spacing, fluid, gravity)
+    case = validate_case(copy.deepcopy(BASE))
+    settings, core = solver_settings(case), _core.SolverSettings()
+    for path, field in CASE_FIELDS.items():
+        if path in _CASE_OWN_DEFAULTS:
+            continue
+        node = case
+        for k in path:
+            node = node[k]
+        assert node == case_default(*path), ".".join(path)
+        assert getattr(settings, field.setting) == getattr(core, field.setting), ".".join(path)
+    assert settings.domain is None and core.domain is None
+
+
+def _written(x):
+    """The ways the case docstring may write a default."""
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return {json.dumps(x), "None"} if x is None else {json.dumps(x)}
+    forms = {repr(x), format(x, "g"), json.dumps(x)}
+    return forms | {re.sub(r"e([-+])0(\d)", r"e\1\2", f) for f in forms}
+
+
+def test_the_case_docstring_states_the_cores_defaults():
+    doc = greenwater.case.__doc__
+    for path in CASE_FIELDS:
+        if path in _CASE_OWN_DEFAULTS:
+            continue
+        default = case_default(*path)
+        match = re.search(r"^" + re.escape(".".join(path)) + r"\s(.*?)(?=^\S)", doc, re.S | re.M)
+        assert match, f"{'.'.join(path)} is not in the case docstring's table"
+        text = match.group(1)
+        if default is None and "[" not in text:
+            continue
+        assert any(f"[{w}" in text for w in _written(default)), (".".join(path), default, text)
+
+
+def test_settings_are_typed():
+    s = _core.SolverSettings()
+    with pytest.raises(TypeError):
+        s.cfl = "fast"
+    with pytest.raises(TypeError):
+        s.solver = "cg"  # an enum, not a string
+    with pytest.raises(TypeError):
+        s.pbd_iterations = 1.5
+    with pytest.raises(AttributeError):
+        s.no_such_setting = 1
+    s.solver = _core.KrylovMethod.cg
+    s.sound_speed = None
+    s.gravity = [0.0, -1.0]
+    assert s.gravity == [0.0, -1.0, 0.0]
+    assert s.solver == _core.KrylovMethod.cg and s.sound_speed is None
+    s.domain = ([0, 0], [1, 2])
+    assert s.domain == ([0.0, 0.0, 0.0], [1.0, 2.0, 0.0])
+
+
+def test_core_settings_override_with_clear_errors():
+    import greenwater as gw
+    sim = gw.Simulation(copy.deepcopy(BASE), core_settings={"wall_clearance": 0.45})
+    assert sim.settings.wall_clearance == 0.45
+    with pytest.raises(ValueError, match="core_settings: unknown setting 'clearance'"):
+        gw.Simulation(copy.deepcopy(BASE), core_settings={"clearance": 0.45})
+    with pytest.raises(ValueError, match="core_settings.wall_clearance"):
+        gw.Simulation(copy.deepcopy(BASE), core_settings={"wall_clearance": "near"})
+
+
+def test_the_solver_resolves_the_unset_settings():
+    import greenwater as gw
+    sim = gw.Simulation(copy.deepcopy(BASE))
+    assert sim.settings.positive_stencil == _core.PositiveStencil.none
+    assert sim.settings.density_source == 0.02
+    assert sim.settings.sound_speed > 0 and math.isfinite(sim.settings.sound_speed)
+    raw = copy.deepcopy(BASE)
+    raw["free_surface"] = {"detect": False}
+    confined = gw.Simulation(raw).settings
+    assert confined.positive_stencil == _core.PositiveStencil.all and confined.density_source == 0.05

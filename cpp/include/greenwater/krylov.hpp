@@ -8,21 +8,11 @@
 #include "greenwater/krylov/bicgstab.hpp"
 #include "greenwater/krylov/cg.hpp"
 #include "greenwater/krylov/gmres.hpp"
+#include "greenwater/krylov/method.hpp"
 #include "greenwater/krylov/qmrcgstab.hpp"
 #include "greenwater/krylov/tfqmr.hpp"
 
 namespace gw::krylov {
-
-enum class Method { cg, bicgstab, gmres, tfqmr, qmrcgstab };
-
-inline Method parse_method(const std::string& name) {
-  if (name == "cg") return Method::cg;
-  if (name == "bicgstab") return Method::bicgstab;
-  if (name == "gmres") return Method::gmres;
-  if (name == "tfqmr") return Method::tfqmr;
-  if (name == "qmrcgstab") return Method::qmrcgstab;
-  throw std::invalid_argument("unknown solver '" + name + "'; choose one of: cg, bicgstab, gmres, tfqmr, qmrcgstab");
-}
 
 template <class Op, class Pre, class Real>
 Result solve_once(Method method, const Op& a, const Pre& m, const Real* b, Real* x, const Control& c) {

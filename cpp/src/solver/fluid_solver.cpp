@@ -2,7 +2,9 @@
 // cpp/src/solver/ (see fluid_solver.hpp); the constructor and the step's report.
 #include "greenwater/solver/fluid_solver.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/solver/position_based_dynamics.hpp"
@@ -11,6 +13,27 @@
 namespace gw {
 
 using detail::require;
+
+namespace {
+
+/// The unset sound_speed: c_S = 6 sqrt(g H), H the fluid's extent along gravity; 0 without gravity.
+template <int Dim, class Real>
+double gravity_wave_sound_speed(const std::vector<Vec<Dim, Real>>& points, const std::array<double, 3>& gravity) {
+  double gn = 0;
+  for (int a = 0; a < Dim; ++a) gn += gravity[a] * gravity[a];
+  gn = std::sqrt(gn);
+  if (gn == 0 || points.empty()) return 0.0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& x : points) {
+    double z = 0;
+    for (int a = 0; a < Dim; ++a) z += double(x[a]) * (-gravity[a] / gn);
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+  return 6.0 * std::sqrt(gn * (hi - lo));
+}
+
+}  // namespace
 
 const char* phase_name(Phase p) {
   switch (p) {
@@ -31,24 +54,27 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
                                     std::vector<WallCondition<Dim, Real>> walls, std::vector<VecT> points,
                                     VecT initial_velocity)
     : settings_(std::move(s)), patches_(std::move(patches)), walls_(std::move(walls)) {
-  const SolverSettings& st = settings_;
-  require(st.spacing > 0 && std::isfinite(st.spacing), "resolution.spacing must be a positive number");
-  require(st.compact_radius > 1.0, "resolution.compact_radius must exceed 1 (in units of spacing)");
-  require(st.density > 0, "fluid.density must be positive");
-  require(st.viscosity >= 0, "fluid.viscosity must not be negative");
-  require(st.position_order >= 1 && st.position_order <= 3, "integration.position must be 1, 2 or 3");
-  require(!st.fixed_time_step || st.time_step > 0, "integration.time_step.fixed must be positive");
-  require(st.pbd_radius > 1.0, "reordering.radius must exceed 1 (in units of spacing)");
-  require(st.sound_speed >= 0 && std::isfinite(st.sound_speed),
-          "divergence_damping.sound_speed must be >= 0 (m/s; 0 for incompressible)");
-  require(st.preconditioner == "auto" || st.preconditioner == "jacobi" || st.preconditioner == "amg" ||
-              st.preconditioner == "none",
-          "pressure_solver.preconditioner must be \"auto\", \"jacobi\", \"amg\" or \"none\"");
+  SolverSettings& st = settings_;
+  require(st.spacing > 0 && std::isfinite(st.spacing), "SolverSettings.spacing must be a positive number");
+  require(st.compact_radius > 1.0, "SolverSettings.compact_radius must exceed 1 (in units of spacing)");
+  require(st.density > 0, "SolverSettings.density must be positive");
+  require(st.viscosity >= 0, "SolverSettings.viscosity must not be negative");
+  require(st.position_order >= 1 && st.position_order <= 3, "SolverSettings.position_order must be 1, 2 or 3");
+  require(!st.fixed_time_step || st.time_step > 0, "SolverSettings.time_step must be positive with fixed_time_step");
+  require(st.pbd_radius > 1.0, "SolverSettings.pbd_radius must exceed 1 (in units of spacing)");
+  require(!st.sound_speed || (*st.sound_speed >= 0 && std::isfinite(*st.sound_speed)),
+          "SolverSettings.sound_speed must be >= 0 (m/s; 0 for incompressible)");
+  require(!st.density_source || (*st.density_source >= 0 && std::isfinite(*st.density_source)),
+          "SolverSettings.density_source must be >= 0");
   require(walls_.size() == patches_.size(), "one wall condition per solid patch");
   require(!points.empty(), "no fluid points: check fluid.flood_points and the patches");
   for (const auto& p : patches_) require(p.type() == PatchType::solid, "patch '" + p.name() + "' is not solid");
-  krylov::parse_method(st.solver);  // throws for an unknown name
-  parse_positive_stencil(st.positive_stencil);
+
+  // The settings left unset take the values their comments in solver_settings.hpp give.
+  if (!st.positive_stencil)
+    st.positive_stencil = st.detect_free_surface ? PositiveStencil::none : PositiveStencil::all;
+  if (!st.density_source) st.density_source = st.detect_free_surface ? 0.02 : 0.05;
+  if (!st.sound_speed) st.sound_speed = gravity_wave_sound_speed<Dim, Real>(points, st.gravity);
 
   delta_ = Real(st.spacing);
   h_ = Real(st.compact_radius * st.spacing);

@@ -16,7 +16,7 @@ void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep
   PoissonOptions popt;
   popt.diagonal_shift = st.diagonal_shift;
   popt.lambda_laplacian = st.lambda_laplacian;
-  popt.positive_stencil = parse_positive_stencil(st.positive_stencil);
+  popt.positive_stencil = *st.positive_stencil;
   bool any_dirichlet = false;
   for (auto k : state_.boundary.kind) any_dirichlet |= k == BoundaryCondition::dirichlet;
   rep.singular = !any_dirichlet;
@@ -53,8 +53,8 @@ void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep
   // instead of being forced in one, the overshoot that §3.6.3 blames for impact oscillations.
   // The first step has no last pressure (p_n = 0, not the field's): it is solved incompressible.
   state_.coefficients = PoissonCoefficients<Dim, Real>{};
-  if (st.sound_speed > 0 && steps_ > 0) {
-    const Real kappa = Real(1) / (Real(st.sound_speed) * Real(st.sound_speed) * dt * dt);
+  if (*st.sound_speed > 0 && steps_ > 0) {
+    const Real kappa = Real(1) / (Real(*st.sound_speed) * Real(*st.sound_speed) * dt * dt);
     state_.coefficients.reaction.assign(static_cast<std::size_t>(n), Real(0));
     for (Index i = 0; i < nf; ++i)
       if (state_.boundary.kind[i] == BoundaryCondition::interior) {

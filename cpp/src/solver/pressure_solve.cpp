@@ -20,7 +20,6 @@ void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
   krylov::Control control;
   control.tolerance = st.max_error;
   control.max_iterations = st.max_iterations;
-  const krylov::Method method = krylov::parse_method(st.solver);
   krylov::Result kr;
   // AMG only where the equation has Dirichlet points: on the confined (all-Neumann, shifted)
   // cavity it converged in 10 iterations a step but the flow went unstable at t = 18.7 s (50^2;
@@ -28,14 +27,14 @@ void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
   // in 3D, where Jacobi's iterations (which grow with the cloud) cost more than the V-cycle
   // (measured: 3D x1.0 at 27k, x1.1 at 64k, x1.7 at 216k rows).
   const Index amg_rows = Dim == 2 ? 10000 : 50000;
-  const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && n >= amg_rows));
+  const bool use_amg = !rep.singular && (st.preconditioner == Preconditioner::amg || (st.preconditioner == Preconditioner::automatic && n >= amg_rows));
   if (use_amg) {
     const krylov::AmgPreconditioner<Real> amg(state_.poisson->assemble());
-    kr = krylov::solve(method, *state_.poisson, amg, state_.rhs.data(), p.data(), control);
-  } else if (st.preconditioner != "none") {
-    kr = krylov::solve(method, *state_.poisson, krylov::JacobiPreconditioner<Real>(*state_.poisson), state_.rhs.data(), p.data(), control);
+    kr = krylov::solve(st.solver, *state_.poisson, amg, state_.rhs.data(), p.data(), control);
+  } else if (st.preconditioner != Preconditioner::none) {
+    kr = krylov::solve(st.solver, *state_.poisson, krylov::JacobiPreconditioner<Real>(*state_.poisson), state_.rhs.data(), p.data(), control);
   } else {
-    kr = krylov::solve(method, *state_.poisson, krylov::IdentityPreconditioner<Real>{n}, state_.rhs.data(), p.data(), control);
+    kr = krylov::solve(st.solver, *state_.poisson, krylov::IdentityPreconditioner<Real>{n}, state_.rhs.data(), p.data(), control);
   }
   bool finite = true;
   for (Real v : p) finite &= std::isfinite(double(v));

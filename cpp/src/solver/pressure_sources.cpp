@@ -58,8 +58,8 @@ void FluidSolver<Dim, Real>::pressure_sources(Real dt) {
   // rho_rest) / dt^2 with the PBD density of the last step, at points with no free surface within
   // h. Divergence damping only sees the velocity; in a confined flow a region whose points drift
   // apart (a void opening) is pulled together only by this term.
-  if (st.density_source > 0) {
-    const Real kappa = Real(st.density_source) * rho / (dt * dt);
+  if (*st.density_source > 0) {
+    const Real kappa = Real(*st.density_source) * rho / (dt * dt);
     for (Index i = 0; i < nf; ++i) {
       if (free_surface_[i] || i >= static_cast<Index>(density_.size())) continue;
       bool near_surface = false;

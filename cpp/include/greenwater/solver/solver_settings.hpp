@@ -1,10 +1,15 @@
-// Parameters of the flow solver (thesis chapter 3; names follow appendix J where it has them).
-// Lengths given "in units of spacing" are multiplied by Delta (resolution.spacing).
+// Parameters of the flow solver (thesis chapter 3), with their defaults: this struct is the one
+// place the numerical defaults live (the Python case layer reads them from the bound
+// greenwater._core.SolverSettings). Lengths "in units of spacing" are multiplied by Delta.
+// Settings marked "unset: ..." are resolved by the FluidSolver constructor from the initial state.
 #pragma once
 
 #include <array>
 #include <limits>
-#include <string>
+#include <optional>
+
+#include "greenwater/krylov/method.hpp"
+#include "greenwater/poisson.hpp"
 
 namespace gw {
 
@@ -16,6 +21,14 @@ enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
 /// motion removes that velocity, down to rest (biased: it drags the flow, measured in
 /// docs/decisions/001-pbd-velocity-density-source-and-step.md); projection: u += dx / dt, as position-based fluids.
 enum class PbdVelocity { keep = 0, take_back = 1, projection = 2 };
+
+/// Preconditioner of the pressure solve (§4.2.4).
+/// automatic: amg for systems with a Dirichlet point of at least 10k rows in 2D and 50k in 3D,
+/// jacobi otherwise (measured, docs/decisions/010-amg-preconditioner.md: 2D x1.68 at 20k and
+/// x2.48 at 80k points, x1.13 at 5k; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k);
+/// jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
+/// (krylov/amg.hpp), rebuilt every step; none.
+enum class Preconditioner { automatic = 0, jacobi, amg, none };
 
 struct SolverSettings {
   // ---- fluid and discretisation ----
@@ -49,29 +62,38 @@ struct SolverSettings {
   double max_growth = 1.25;         // dt_{n+1} <= max_growth dt_n (keeps BDF2's step ratio r_t bounded)
 
   // ---- pressure equation (§3.6, §4.2.4) ----
-  std::string solver = "qmrcgstab";
+  krylov::Method solver = krylov::Method::qmrcgstab;
   int max_iterations = 700;
   double max_error = 1e-6;          // relative residual
-  // jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
-  // (krylov/amg.hpp), rebuilt every step; auto: amg for systems with a Dirichlet point of at
-  // least 10k rows in 2D and 50k in 3D, jacobi otherwise (measured, docs/decisions/010-amg-preconditioner.md: 2D x1.68
-  // at 20k and x2.48 at 80k points, x1.13 at 5k; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k); none
-  std::string preconditioner = "auto";
+  Preconditioner preconditioner = Preconditioner::automatic;
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
   // pressure force (3.10) only along directions the stencil resolves: moment eigenvalues below
   // this fraction of the largest give no force (momentum.cpp); 0: off
   double gradient_resolution = 1e-2;
-  std::string positive_stencil = "none";  // §3.6.2 clamp on which rows: none | all | next_to_dirichlet (poisson.hpp)
+  // §3.6.2 clamp on which rows (poisson.hpp). Unset: all for a confined flow (the 50^2 cavity's
+  // v profile 0.068 rms off Ghia against 0.087), none with a free surface (the clamp breaks the
+  // rows' exactness for linear fields next to walls: hydrostatic pressure 1.8 % (2D) / 5.5 % (3D)
+  // off in still water).
+  std::optional<PositiveStencil> positive_stencil;
 
   // ---- divergence damping (3.70), (3.75) ----
   double lambda_c = 1.0;            // multiplier of the neighbourhood's largest relative speed
-  double c_min = 0.0;               // m/s, floor of the damping speed
+  double c_min = 0.3;               // m/s, floor of the damping speed
   double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (pressure_boundary.cpp)
   // Pressure propagation speed c_S (m/s, (3.69)) of the quasi-compressible interior rows
-  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (pressure_equation.cpp); 0: incompressible
-  double sound_speed = 0.0;
-  double density_source = 0.0;      // kappa of the density-error source (pressure_sources.cpp); 0: off
+  // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (pressure_equation.cpp); 0: incompressible.
+  // Unset: 6 sqrt(g H), H the initial fluid's extent along gravity (0 without gravity): sqrt(g H)
+  // is the speed scale a column of height H reaches (a dam-break front runs at ~2 sqrt(g H)).
+  // Lobovsky 2D, 10 runs each at 5 mm (docs/decisions/012-quasi-compressible-pressure-rows.md):
+  // c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave impact noise 48 / 34 / 43 / 45 / 55 / 95 Pa
+  // against 193 Pa incompressible; below 7.5 m/s the impulse falls and the step shrinks.
+  std::optional<double> sound_speed;
+  // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.02 with a free
+  // surface, 0.05 for a confined flow (docs/decisions/001-pbd-velocity-density-source-and-step.md:
+  // without it the PBD leaves a falling column compressed by 4-5 %; 0.05 stirs the 3D still-water
+  // tank; the confined cavity collapses without it and is closest to Ghia's profiles at 0.05).
+  std::optional<double> density_source;
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (pressure_sources.cpp)
 
   // ---- free surface (§3.5) ----
