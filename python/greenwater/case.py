@@ -29,7 +29,7 @@ fluid.flood_points                 points the initial fill starts from (required
 fluid.initial_velocity             d-vector [zeros]
 pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrcgstab"
                                    ["qmrcgstab"]; the thesis's "qmr" means "tfqmr"
-pressure_solver.max_iterations     integer >= 1 [700]
+pressure_solver.max_iterations     integer, 1 <= x <= 1e6 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
                                    multigrid; auto: amg for clouds with a free surface of 10k+
@@ -53,10 +53,11 @@ integration.time_step.wall_pairs   (3.100) also between fluid and boundary point
 integration.time_step.viscous      explicit viscosity bound dt <= x (1/2)^d Delta^2 / nu, 0 < x <= 1 [0.25]
 integration.time_step.max          largest dt, > 0 [None]
 integration.time_step.initial      first dt, > 0, <= max [None]
-domain.min, domain.max             d-vectors, min < max; points outside are removed [None]
+domain.min, domain.max             d-vectors, min < max; points outside are removed; either alone
+                                   bounds the domain on its side only [None]
 resolution.spacing                 point spacing, > 0 (required)
 resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 5 [2.4]
-reordering.iterations              PBD iterations, integer >= 0 [7]
+reordering.iterations              PBD iterations, integer, 0 <= x <= 1000 [7]
 reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
 reordering.compression             allowed compression factor, > 0 [1.0]
 reordering.velocity                what the PBD correction dx does to a point's velocity: "keep"
@@ -161,6 +162,10 @@ CASE_DEFAULTS = {
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
 }
+
+#: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
+#: geometry's arithmetic overflows in single precision squares.
+VECTOR_LIMIT = 1e9
 
 SOLVERS = ("cg", "bicgstab", "gmres", "tfqmr", "qmrcgstab")
 SOLVER_ALIASES = {"qmr": "tfqmr"}
@@ -283,6 +288,9 @@ class _Validator:
         if not math.isfinite(x):
             self.error(path, f"expected a finite number, got {x}")
             return None
+        if integer and abs(x) > 2**31 - 1:
+            self.error(path, f"expected an integer of at most {2**31 - 1}, got {x:g}")
+            return None
         x = int(x) if integer else float(x)
         bounds = [(b, w, f) for b, w, f in ((gt, ">", operator.gt), (ge, ">=", operator.ge),
                                             (lt, "<", operator.lt), (le, "<=", operator.le)) if b is not None]
@@ -352,6 +360,10 @@ class _Validator:
             self.error(path, f"expected {d} coordinates (dimensions = {self.d}), got {len(x)}")
             return None
         comps = [self.number(f"{path}[{i}]", c) for i, c in enumerate(x)]
+        for i, c in enumerate(comps):
+            if c is not None and abs(c) > VECTOR_LIMIT:
+                self.error(f"{path}[{i}]", f"{c:g} is beyond {VECTOR_LIMIT:g} (SI units: m, m/s, m/s^2); check the value")
+                comps[i] = None
         return None if None in comps else comps
 
     def points(self, path, x, at_least=0, exactly=None):
@@ -424,7 +436,7 @@ class _Validator:
         case["fluid"] = self.fluid(raw.get("fluid"), "fluid" in raw, case["domain"])
         case["pressure_solver"], _ = self.section("pressure_solver", raw.get("pressure_solver", {}), {
             "solver": lambda p, x: self.choice(p, x, SOLVERS, SOLVER_ALIASES),
-            "max_iterations": lambda p, x: self.number(p, x, ge=1, integer=True),
+            "max_iterations": lambda p, x: self.number(p, x, ge=1, le=1e6, integer=True),
             "max_error": lambda p, x: self.number(p, x, gt=0, lt=1),
             "preconditioner": lambda p, x: self.choice(p, x, ("auto", "jacobi", "amg", "none")),
             "positive_stencil": lambda p, x: self.choice(p, x, ("auto", "none", "all", "next_to_dirichlet")),
@@ -435,7 +447,7 @@ class _Validator:
             "compact_radius": lambda p, x: self.number(p, x, gt=1.0, le=5.0, unit="units of spacing"),
         })
         case["reordering"], _ = self.section("reordering", raw.get("reordering", {}), {
-            "iterations": lambda p, x: self.number(p, x, ge=0, integer=True),
+            "iterations": lambda p, x: self.number(p, x, ge=0, le=1000, integer=True),
             "radius": lambda p, x: self.number(p, x, gt=1, unit="units of spacing"),
             "compression": lambda p, x: self.number(p, x, gt=0),
             "velocity": lambda p, x: self.choice(p, x, ("keep", "take_back", "projection")),
@@ -492,6 +504,11 @@ class _Validator:
             "max": lambda p, x: None if x is None else self.vector(p, x),
         })
         lo, hi = out["min"], out["max"]
+        if (lo is None) != (hi is None) and self.d in (2, 3):  # one side given: unbounded on the other
+            if lo is None and "min" not in (raw or {}):
+                out["min"] = lo = [-math.inf] * self.d
+            elif hi is None and "max" not in (raw or {}):
+                out["max"] = hi = [math.inf] * self.d
         if lo and hi and not all(a < b for a, b in zip(lo, hi)):
             self.error("domain.max", f"must be greater than domain.min in every coordinate (min = {lo}, max = {hi})")
             out["min"] = out["max"] = None  # so that nothing else is checked against it

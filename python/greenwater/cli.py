@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 
@@ -43,6 +44,22 @@ def _run(command: str, argv: list[str]) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """The command line; a failure that is not the user's (a bug) prints one line saying so, and its
+    traceback only with GREENWATER_DEBUG=1."""
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("greenwater: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # noqa: BLE001 - the last line of defence: one message, never a traceback
+        if os.environ.get("GREENWATER_DEBUG"):
+            raise
+        print(f"greenwater: internal error ({type(e).__name__}: {e}); please report it with the case file "
+              "(GREENWATER_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return 3
+
+
+def _main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] in ("-h", "--help"):
         print(__doc__)

@@ -9,6 +9,10 @@ import os
 import sys
 
 
+def _reason(e: BaseException) -> str:
+    return f"{e}" if isinstance(e, (ValueError, RuntimeError)) else f"{type(e).__name__}: {e}"
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="greenwater run", description=__doc__.split("\n")[0])
     p.add_argument("case", help="the JSON case file (thesis appendix J)")
@@ -27,20 +31,26 @@ def main(argv: list[str] | None = None) -> int:
     except (gw.CaseError, FileNotFoundError) as e:
         print(f"greenwater run: {e}", file=sys.stderr)
         return 2
+    except (ValueError, RuntimeError, MemoryError, OSError) as e:  # refused by the core at set-up
+        print(f"greenwater run: {args.case}: cannot set up the case: {_reason(e)}", file=sys.stderr)
+        return 2
     until = args.until if args.until is not None else sim.case["end_time"]
     if until is None:
         print(f"greenwater run: {args.case}: no end time; set end_time in the case or pass --until", file=sys.stderr)
         return 2
     out = args.output or sim.case["output"]["directory"] or os.path.join(os.getcwd(), f"{sim.name}_results")
-    print(f"{sim.name}: {sim.initial_points} fluid points, {sim.dimensions}D, spacing {sim.spacing} m -> {out}",
-          file=sys.stderr)
+    unit = "m^2" if sim.dimensions == 2 else "m^3"
+    print(f"{sim.name}: {sim.initial_points} fluid points, {sim.dimensions}D, spacing {sim.spacing} m, "
+          f"fluid volume {sim.fill['volume_filled']:.4g} {unit} (the patches enclose {sim.fill['volume_requested']:.4g}) "
+          f"-> {out}", file=sys.stderr)
     try:
         summary = sim.run(until=until, output=out, progress=None if not args.no_progress else False)
     except KeyboardInterrupt:
         print(f"\ngreenwater run: interrupted at t = {sim.time:.4f} s; results so far are in {out}", file=sys.stderr)
         return 130
-    except RuntimeError as e:
-        print(f"greenwater run: stopped at t = {sim.time:.4f} s: {e}; results so far are in {out}", file=sys.stderr)
+    except (RuntimeError, ValueError, MemoryError, OSError) as e:
+        print(f"greenwater run: stopped at t = {sim.time:.4f} s: {_reason(e)}; results so far are in {out}",
+              file=sys.stderr)
         return 1
     phases = summary["phase_times"]
     total = sum(phases.values()) or 1.0

@@ -22,6 +22,7 @@ import numpy as np
 from greenwater import _core
 from greenwater.case import CaseError, load_case, validate_case
 from greenwater.geometry import build_patch, flood_fill, world_bounds
+from greenwater.initial_fill import match_volume
 from greenwater.settings import solver_settings
 
 #: Point kinds written to the ``kind`` output field (thesis table 2.1, §3.5).
@@ -29,6 +30,33 @@ KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "
 
 _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
                "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
+
+
+#: Largest lattice of the initial fill, in cells: a 1 m tank at 0.1 mm in 2D (1e8); beyond it the
+#: fill's flags alone take gigabytes and the run could not be stepped on a workstation.
+MAX_LATTICE_CELLS = 2e9
+
+
+def _check_lattice(lo, hi, spacing, dtype):
+    """Refuses, naming the fields, an initial fill whose lattice cannot be built: coordinates too
+    large for the precision, or more cells than MAX_LATTICE_CELLS."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    extent = hi - lo
+    big = float(np.finfo(dtype).max) ** 0.5
+    if not (np.all(np.isfinite(extent)) and np.all(np.abs(np.concatenate([lo, hi])) < big)):
+        raise CaseError([f"patches: the patches span {lo.tolist()} - {hi.tolist()} m, too large to compute with; "
+                         "check the patch coordinates (and translate/scale)"])
+    with np.errstate(over="ignore"):
+        cells = float(np.prod(np.ceil(extent / spacing)))
+    if not cells <= MAX_LATTICE_CELLS:
+        raise CaseError([f"resolution.spacing: the patches span {extent.tolist()} m, so the initial fill at spacing "
+                         f"{spacing:g} m would need {cells:.3g} lattice cells (at most {MAX_LATTICE_CELLS:.0e}); "
+                         "increase resolution.spacing or check the patch coordinates"])
+    # the lattice must resolve the spacing at these coordinates in this precision
+    if float(np.max(np.abs(np.concatenate([lo, hi])))) * float(np.finfo(dtype).eps) * 16 > spacing:
+        raise CaseError([f"resolution.spacing: {spacing:g} m is below what {np.dtype(dtype).name} resolves at the "
+                         f"patch coordinates (up to {float(np.max(np.abs(np.concatenate([lo, hi])))):.3g} m); "
+                         'use "precision": "double" or move the geometry nearer the origin'])
 
 
 class Simulation:
@@ -50,7 +78,10 @@ class Simulation:
         """Reads and validates a JSON case file (errors name the file and the field)."""
         self = cls.__new__(cls)
         self.case = load_case(path)
-        self._setup(core_settings)
+        try:
+            self._setup(core_settings)
+        except CaseError as e:  # found at set-up (geometry, fill): name the file too
+            raise CaseError(e.errors, source=os.fspath(path)) from None
         return self
 
     # ---- set-up -----------------------------------------------------------------------------------------
@@ -60,7 +91,12 @@ class Simulation:
         self.dtype = np.float32 if c["precision"] == "single" else np.float64
         self.name = c["name"]
         self.spacing = c["resolution"]["spacing"]
-        patches = [build_patch(n, spec, d, self.dtype) for n, spec in c["patches"].items()]
+        patches = []
+        for n, spec in c["patches"].items():
+            try:
+                patches.append(build_patch(n, spec, d, self.dtype))
+            except ValueError as e:  # degenerate geometry the core refuses (a zero-length segment, ...)
+                raise CaseError([f"patches.{n}: {e}"]) from None
         lo, hi = world_bounds(c)
         if c["domain"]["min"] is not None:
             lo = np.maximum(lo, c["domain"]["min"])
@@ -70,6 +106,7 @@ class Simulation:
         wall_lo, _ = world_bounds(c, types=("solid",))
         lo = wall_lo - self.spacing * np.ceil((wall_lo - lo) / self.spacing + 2)
         hi = lo + np.ceil((hi - lo) / self.spacing + 2) * self.spacing
+        _check_lattice(lo, hi, self.spacing, self.dtype)
         try:
             points, offsets, regions = flood_fill(patches, self.spacing, lo, hi,
                                                   c["fluid"]["flood_points"], d, self.dtype)
@@ -78,8 +115,13 @@ class Simulation:
         if len(points) == 0:
             raise CaseError(["fluid.flood_points: the flood fill produced no fluid points; move the flood points "
                              "into the region the patches enclose or reduce resolution.spacing"])
-        self.initial_points = len(points)
         self.regions = len(offsets) - 1
+        points, region_volume, added = match_volume(points, patches, self.spacing, lo, d)
+        #: the initial fill: the region's volume, what the points hold (m^3; m^2 in 2D) and the
+        #: points added (removed, < 0) at the free surface to match them (initial_fill.py)
+        self.fill = {"volume_requested": float(region_volume), "volume_filled": len(points) * self.spacing ** d,
+                     "points_added": int(added)}
+        self.initial_points = len(points)
         solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] == "solid"]
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
                  for n, _ in solids]
@@ -261,6 +303,7 @@ class Simulation:
             "point_steps_per_second": point_steps / wall if wall > 0 else 0.0,
             "wall_seconds_per_simulated_second": wall / self.time if self.time > 0 else None,
             "phase_times": self.phase_times(),
+            "fill": dict(self.fill),
             "volume_initial": self.initial_volume, "volume_final": float(vol[-1]) if len(vol) else self.initial_volume,
             "volume_drift": float(vol[-1] / self.initial_volume - 1) if len(vol) else 0.0,
             "volume_drift_max": float(np.max(np.abs(vol / self.initial_volume - 1))) if len(vol) else 0.0,
