@@ -41,6 +41,7 @@ add_library(greenwater_core STATIC
   cpp/src/weighting.cpp
   cpp/src/solver/advection.cpp
   cpp/src/solver/boundary_points.cpp
+  cpp/src/solver/checkpoint.cpp
   cpp/src/solver/cleanup.cpp
   cpp/src/solver/fluid_solver.cpp
   cpp/src/solver/free_surface.cpp

@@ -185,6 +185,10 @@ void bind(py::module_& m, const std::string& suffix) {
       .def_property_readonly("wall_weight", &S::wall_weight)
       .def("set_fluid_velocity",
            [](S& s, const py::array& u) { s.set_fluid_velocity(points_of<Dim, Real>(u, "velocity")); }, py::arg("velocity"))
+      .def("save_state", [](const S& s) { return py::bytes(s.save_state()); },
+           "The state the next step reads, as bytes (a checkpoint's solver part)")
+      .def("load_state", [](S& s, const py::bytes& b) { s.load_state(std::string(b)); }, py::arg("state"),
+           "Continues from bytes of save_state (ValueError for another dimension, precision or format)")
       .def("fluid_volume", &S::fluid_volume)
       .def("kinetic_energy", &S::kinetic_energy)
       .def("state",

@@ -97,6 +97,8 @@ divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69),
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]
+output.checkpoint_interval         simulated seconds between checkpoints (checkpoint_NNNNN.npz in the
+                                   results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
 probes                             pressure probes, list of d-points [[]]
 wave_probes                        free-surface elevation along the vertical (last coordinate)
@@ -158,7 +160,7 @@ CASE_DEFAULTS = {
     "free_surface": {k: _N("free_surface", k) for k in ("detect", "threshold", "scan_radius")},
     "divergence_damping": {k: _N("divergence_damping", k) for k in
                            ("lambda_c", "c_min", "lambda_b", "wall_layers", "density_source", "sound_speed")},
-    "output": {"directory": None, "interval": None, "probes_every_step": True},
+    "output": {"directory": None, "interval": None, "probes_every_step": True, "checkpoint_interval": None},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
 }
@@ -470,6 +472,7 @@ class _Validator:
             "directory": self.directory,
             "interval": lambda p, x: self.optional_positive(p, x, "s"),
             "probes_every_step": self.boolean,
+            "checkpoint_interval": lambda p, x: self.optional_positive(p, x, "s"),
         })
         case["patches"] = self.patches(raw.get("patches"), "patches" in raw)
 

@@ -87,6 +87,34 @@ class _Table:
         self.path = path
         self.columns = None
         self._file = None
+        self.rows = 0
+
+    def resume(self, rows: int, columns=None):
+        """Continues the table after its first ``rows`` rows (those after them are dropped): a
+        restarted run appends where its checkpoint was taken. ``columns``: the new header, the
+        kept rows' cells moved under it (empty for a new column)."""
+        if not os.path.exists(self.path):
+            if rows:
+                raise ValueError(f"{self.path}: missing; the checkpoint expects {rows} rows in it")
+            return
+        with open(self.path, encoding="utf-8", newline="") as f:
+            table = list(csv.reader(f))
+        if len(table) < rows + 1:
+            raise ValueError(f"{self.path}: {max(len(table) - 1, 0)} rows, fewer than the {rows} the checkpoint expects")
+        header, body = table[0], table[1 : rows + 1]
+        if columns is not None and list(columns) != header:
+            body = [[r[header.index(c)] if c in header else "" for c in columns] for r in body]
+            header = list(columns)
+        tmp = _temporary(self.path)
+        with open(tmp, "w", encoding="utf-8", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(header)
+            w.writerows(body)
+        os.replace(tmp, self.path)
+        self.columns = header
+        self._file = open(self.path, "a", encoding="utf-8", newline="")
+        self._writer = csv.writer(self._file)
+        self.rows = rows
 
     def write(self, values: dict):
         if self._file is None:
@@ -100,6 +128,7 @@ class _Table:
                              "(the first row fixes the columns)")
         self._writer.writerow([_cell(values.get(k)) for k in self.columns])
         self._file.flush()
+        self.rows += 1
 
     def close(self):
         if self._file is not None:
@@ -122,6 +151,22 @@ class ResultWriter:
         os.makedirs(self.directory, exist_ok=True)
         self._probes = _Table(os.path.join(self.directory, "probes.csv"))
         self._log = _Table(os.path.join(self.directory, "log.csv"))
+
+    def state(self) -> dict:
+        """What a checkpoint keeps of the writer: the rows of each table and the snapshots."""
+        return {"probe_rows": self._probes.rows, "log_rows": self._log.rows, "snapshots": list(self.snapshots)}
+
+    def resume(self, state: dict):
+        """Continues the results of a checkpoint (``state()``): the tables keep their first rows,
+        the PVD its snapshots; later rows, snapshots and their VTU files are dropped."""
+        self._probes.resume(state["probe_rows"], ["time", *self.probe_names, *self.wave_probe_names])
+        self._log.resume(state["log_rows"])
+        self.snapshots = [(float(t), f) for t, f in state["snapshots"]]
+        kept = {f for _, f in self.snapshots}
+        for f in os.listdir(self.directory):
+            if f.startswith(f"{self.name}_") and f.endswith(".vtu") and f not in kept:
+                os.unlink(self.path(f))
+        _atomic_write(self.path(f"{self.name}.pvd"), self._write_pvd)
 
     def path(self, file_name):
         return os.path.join(self.directory, file_name)

@@ -59,6 +59,33 @@ def _check_lattice(lo, hi, spacing, dtype):
                          'use "precision": "double" or move the geometry nearer the origin'])
 
 
+class _StopSignals:
+    """While a run with checkpoints is going, SIGINT and SIGTERM only set ``received``: the run
+    stops after the step in progress, so that its last checkpoint is consistent."""
+
+    def __init__(self):
+        import signal
+        import threading
+
+        self.received = None
+        self._old = {}
+        if threading.current_thread() is not threading.main_thread():
+            return
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._old[sig] = signal.signal(sig, self._handle)
+
+    def _handle(self, signum, frame):
+        import signal
+
+        self.received = signal.Signals(signum).name
+
+    def restore(self):
+        import signal
+
+        for sig, old in self._old.items():
+            signal.signal(sig, old)
+
+
 class Simulation:
     """One case, ready to run. See the module docstring."""
 
@@ -227,10 +254,13 @@ class Simulation:
         return row
 
     def run(self, until: float | None = None, output=None, progress: bool | None = None, callback=None,
-            max_steps: int | None = None) -> dict:
+            max_steps: int | None = None, checkpoint_every: float | None = None) -> dict:
         """Runs to ``until`` (default: the case's end_time), writing results to ``output`` (a folder; None:
-        nothing written) as it goes. ``callback(sim, row)`` is called after every step. Returns the summary
-        (also written to summary.json), whose ``finished`` is False if the run stopped early."""
+        nothing written, or the folder of the checkpoint a restarted simulation came from) as it goes.
+        ``callback(sim, row)`` is called after every step. ``checkpoint_every`` (simulated seconds;
+        default output.checkpoint_interval) writes checkpoint_NNNNN.npz into ``output``; SIGINT,
+        SIGTERM and a collapsed time step write one last checkpoint before stopping. Returns the
+        summary (also written to summary.json), whose ``finished`` is False if the run stopped early."""
         from greenwater.output import ResultWriter
         from greenwater.progress import ProgressBar
 
@@ -240,43 +270,76 @@ class Simulation:
         if end <= self.time:
             raise ValueError(f"until={end} is not after the current time {self.time}")
         interval = self.case["output"]["interval"]
+        every = checkpoint_every if checkpoint_every is not None else self.case["output"]["checkpoint_interval"]
+        resume, self._resume = getattr(self, "_resume", None), None
+        if output is None and resume is not None:
+            output = resume["directory"]
+        if every and output is None:
+            raise ValueError("checkpoints need a results folder: pass output=...")
         writer = None
         if output is not None:
             writer = ResultWriter(output, self.name, self.dimensions, self.probe_names, self.wave_probe_names)
-            self._snapshot(writer)
+            if resume is not None:
+                writer.resume(resume["writer"])
+            else:
+                self._snapshot(writer)
         bar = ProgressBar(end, enabled=sys.stderr.isatty() if progress is None else progress, start_time=self.time)
-        next_output = self.time + interval if interval else math.inf
+        loop = resume["loop"] if resume is not None else {
+            "next_output": self.time + interval if interval else math.inf, "collapsed": 0}
+        if resume is None or loop.get("interval") != interval:  # a restart may change the interval
+            loop["next_output"] = self.time + interval if interval else math.inf
+        loop["interval"] = interval
+        if resume is None or loop.get("every") != every:
+            loop["next_checkpoint"] = self.time + every if every else math.inf
+        loop["every"] = every
         start_wall, start_steps, error = _time.perf_counter(), self.steps, None
         self.finished = False
         # a run whose adaptive step collapses (points about to collide after a blow-up) stops with an
         # error instead of crawling: 20 steps in a row below 1e-5 of the gravity-wave time of a cell
         g = max(float(np.linalg.norm(self.case["gravity"])), 1e-12)
         tiny = 1e-5 * math.sqrt(self.spacing / g) if g > 1e-9 else 1e-5 * self.spacing
-        collapsed = 0
+        stop = _StopSignals() if every else None
         try:
             while self.time < end - 1e-12 and (max_steps is None or self.steps - start_steps < max_steps):
-                row = self.step(max(end - self.time, 1e-9))
-                collapsed = collapsed + 1 if row["dt"] < tiny and end - self.time > tiny else 0
-                if collapsed >= 20:
-                    raise RuntimeError(f"the time step collapsed to {row['dt']:.3g} s at t = {self.time:.4f} s "
-                                       "(points about to collide: the flow has become unstable)")
+                before = self._solver.save_state() if every else None  # for a step that fails midway
+                try:
+                    row = self.step(max(end - self.time, 1e-9))
+                except RuntimeError:  # non-finite values: keep the last consistent state
+                    if before is not None:
+                        self.checkpoint(writer, loop, before)
+                    raise
+                loop["collapsed"] = loop["collapsed"] + 1 if row["dt"] < tiny and end - self.time > tiny else 0
                 t0 = _time.perf_counter()
                 if writer is not None:
                     writer.probes(self.time, [self._series[n][-1] for n in self.probe_names],
                                   [self._series[n][-1] for n in self.wave_probe_names])
                     writer.log({k: row[k] for k in _LOG_FIELDS})
-                    if self.time >= next_output - 1e-12:
+                    if self.time >= loop["next_output"] - 1e-12:
                         self._snapshot(writer)
-                        next_output += interval
+                        loop["next_output"] += interval
+                if loop["collapsed"] >= 20:
+                    if every:
+                        self.checkpoint(writer, loop)
+                    raise RuntimeError(f"the time step collapsed to {row['dt']:.3g} s at t = {self.time:.4f} s "
+                                       "(points about to collide: the flow has become unstable)")
+                if self.time >= loop["next_checkpoint"] - 1e-12:
+                    self.checkpoint(writer, loop)
+                    while loop["next_checkpoint"] <= self.time + 1e-12:
+                        loop["next_checkpoint"] += every
                 self.output_seconds += _time.perf_counter() - t0
                 bar.update(self.time, self.steps, f"it={row['iterations']} N={row['fluid_points']}")
                 if callback is not None:
                     callback(self, row)
+                if stop is not None and stop.received:
+                    self.checkpoint(writer, loop)
+                    raise KeyboardInterrupt(f"{stop.received} received: checkpoint written at t = {self.time:.4f} s")
             self.finished = self.time >= end - 1e-12
         except BaseException as e:  # keep what was written, say why it stopped, then re-raise
             error = e
             raise
         finally:
+            if stop is not None:
+                stop.restore()
             bar.close()
             summary = self.summary(_time.perf_counter() - start_wall, self.steps - start_steps, error)
             if writer is not None:
@@ -286,6 +349,56 @@ class Simulation:
                 writer.close()
             self.last_summary = summary
         return summary
+
+    # ---- checkpoints ------------------------------------------------------------------------------------
+    def checkpoint(self, writer, loop: dict | None = None, solver_state: bytes | None = None) -> str:
+        """Writes checkpoint_NNNNN.npz into the results folder of ``writer`` (greenwater.checkpoint);
+        ``solver_state``: the solver's bytes to store instead of its present state."""
+        from greenwater import checkpoint
+
+        meta = {"case": self.case, "series": self._series, "log": self.log, "writer": writer.state(),
+                "loop": dict(loop or {}), "wall_seconds": self.wall_seconds, "output_seconds": self.output_seconds,
+                "initial_volume": self.initial_volume}
+        state = solver_state if solver_state is not None else self._solver.save_state()
+        path = checkpoint.write(writer.path(checkpoint.file_name(self.steps)), state, meta)
+        self.last_checkpoint = path
+        return path
+
+    @classmethod
+    def restart(cls, path, case=None) -> "Simulation":
+        """The simulation of a checkpoint file, ready to ``run`` on from it (appending to the results
+        folder that holds the checkpoint). ``case``: a case file or dict that replaces the stored one;
+        it may differ only in the fields of greenwater.checkpoint.RESTART_FIELDS (CaseError otherwise)."""
+        from greenwater import checkpoint
+
+        state, meta = checkpoint.read(path)
+        stored = meta["case"]
+        if case is None:
+            new = stored
+        elif isinstance(case, (str, os.PathLike)):
+            new = load_case(case)
+        else:
+            new = validate_case(dict(case), default_name=stored["name"])
+        changed = checkpoint.changed_fields(stored, new)
+        if changed:
+            raise CaseError([f"{k}: differs from the case of the checkpoint {os.fspath(path)}; only "
+                             f"{', '.join(checkpoint.RESTART_FIELDS)} may change on restart" for k in changed],
+                            source=os.fspath(case) if isinstance(case, (str, os.PathLike)) else None)
+        self = cls.__new__(cls)
+        self.case = new
+        self._setup()
+        try:
+            self._solver.load_state(state)
+        except ValueError as e:
+            raise checkpoint.CheckpointError(f"{os.fspath(path)}: {e}") from None
+        old_series = meta["series"]
+        self._series = {k: list(old_series.get(k, [math.nan] * len(old_series["time"]))) for k in self._series}
+        self.log = {k: list(meta["log"][k]) for k in _LOG_FIELDS}
+        self.wall_seconds, self.output_seconds = meta["wall_seconds"], meta["output_seconds"]
+        self.initial_volume = meta["initial_volume"]
+        self._resume = {"directory": os.path.dirname(os.path.abspath(os.fspath(path))), "writer": meta["writer"],
+                        "loop": meta["loop"]}
+        return self
 
     @staticmethod
     def _last_snapshot_time(writer):

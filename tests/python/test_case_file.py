@@ -78,7 +78,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["free_surface"] == {"detect": True, "threshold": 0.5, "scan_radius": 0.8}
     assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",
                                         "sound_speed": "auto"}
-    assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True}
+    assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True, "checkpoint_interval": None}
     assert c["patches"]["tank"] == {
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],
         "closed": True, "translate": [0.0, 0.0], "rotate": None, "wall": "no_slip", "wall_velocity": [0.0, 0.0],

@@ -63,7 +63,8 @@ ALTERNATIVES = {
 #: Case fields the Python layer consumes itself (set-up, output), never the core's settings.
 PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("device",), ("end_time",),
                ("fluid", "flood_points"), ("fluid", "initial_velocity"),
-               ("output", "directory"), ("output", "interval"), ("output", "probes_every_step")}
+               ("output", "directory"), ("output", "interval"), ("output", "probes_every_step"),
+               ("output", "checkpoint_interval")}
 
 
 def case_fields():

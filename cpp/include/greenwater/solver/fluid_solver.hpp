@@ -109,6 +109,12 @@ class FluidSolver {
   /// of the line, plus Delta/2 (each point stands for a cell of size Delta); NaN where no fluid.
   std::vector<Real> wave_elevation(const std::vector<VecT>& at) const;
 
+  /// The state the next step reads, as bytes (checkpoint.cpp), and back: a solver built from the
+  /// same settings, patches and initial points that loads the bytes continues bit for bit.
+  /// load_state throws std::invalid_argument for bytes of another dimension, precision or format.
+  std::string save_state() const;
+  void load_state(const std::string& bytes);
+
   /// Accumulated wall seconds per phase since construction.
   const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
 
