@@ -132,5 +132,43 @@ TYPED_TEST(FluidSolverInstantiation, RunsRepeatBitForBit) {
   }
 }
 
+TYPED_TEST(FluidSolverInstantiation, ContinuesFromItsSavedStateBitForBit) {
+  constexpr int Dim = TypeParam::Dim;
+  using Real = typename TypeParam::Real;
+  auto a = dam_break<Dim, Real>();
+  for (int s = 0; s < 20; ++s) a.step();
+  const std::string state = a.save_state();
+  auto b = dam_break<Dim, Real>();  // as a restart builds it: the same case, then the state
+  b.load_state(state);
+  EXPECT_EQ(b.steps(), a.steps());
+  EXPECT_EQ(b.time(), a.time());
+  for (int s = 0; s < 10; ++s) {  // across a Morton sort (every 25 steps)
+    a.step();
+    b.step();
+  }
+  ASSERT_EQ(a.cloud().size(), b.cloud().size());
+  for (Index i = 0; i < a.cloud().size(); ++i) {
+    ASSERT_EQ(a.cloud().position[i], b.cloud().position[i]) << i;
+    ASSERT_EQ(a.cloud().velocity[i], b.cloud().velocity[i]) << i;
+    ASSERT_EQ(a.cloud().pressure[i], b.cloud().pressure[i]) << i;
+  }
+  EXPECT_EQ(a.save_state(), b.save_state());
+}
+
+TYPED_TEST(FluidSolverInstantiation, RefusesAStateItCannotContinue) {
+  constexpr int Dim = TypeParam::Dim;
+  using Real = typename TypeParam::Real;
+  auto a = dam_break<Dim, Real>();
+  a.step();
+  const std::string state = a.save_state();
+  const double time = a.time();
+  EXPECT_THROW(a.load_state(state.substr(0, state.size() / 2)), std::invalid_argument);
+  EXPECT_THROW(a.load_state("not a state"), std::invalid_argument);
+  auto other = dam_break<(Dim == 2 ? 3 : 2), Real>();
+  EXPECT_THROW(a.load_state(other.save_state()), std::invalid_argument);
+  EXPECT_EQ(a.time(), time);  // a failed load leaves the solver as it was
+  EXPECT_EQ(a.save_state(), state);
+}
+
 }  // namespace
 }  // namespace gw
