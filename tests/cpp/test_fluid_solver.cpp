@@ -246,7 +246,7 @@ TEST(FluidSolver, QuasiCompressibleRowsRelaxTowardsTheIncompressiblePressure) {
   EXPECT_LT(worst / (1000 * 9.81 * 0.5), 1e-3);
 }
 
-TEST(FluidSolver, BadSettingsNameTheField) {
+TEST(FluidSolver, BadSettingsNameTheSetting) {
   Tank t = still_tank(0.05);
   SolverSettings s;
   s.spacing = -1;
@@ -254,7 +254,7 @@ TEST(FluidSolver, BadSettingsNameTheField) {
     FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("resolution.spacing"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("SolverSettings.spacing"), std::string::npos);
   }
 }
 

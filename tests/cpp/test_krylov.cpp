@@ -37,11 +37,6 @@ CsrMatrix<double> convection_diffusion(int m, double cx, double cy) {
   return a;
 }
 
-std::string method_name(krylov::Method m) {
-  static const char* names[] = {"cg", "bicgstab", "gmres", "tfqmr", "qmrcgstab"};
-  return names[static_cast<int>(m)];
-}
-
 double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0;
   for (std::size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
@@ -94,7 +89,7 @@ TEST_P(KrylovMethods, ConvergeToTheExactSolution) {
 INSTANTIATE_TEST_SUITE_P(AllMethods, KrylovMethods,
                          ::testing::Values(krylov::Method::cg, krylov::Method::bicgstab, krylov::Method::gmres,
                                            krylov::Method::tfqmr, krylov::Method::qmrcgstab),
-                         [](const ::testing::TestParamInfo<krylov::Method>& info) { return method_name(info.param); });
+                         [](const ::testing::TestParamInfo<krylov::Method>& info) { return std::string(method_name(info.param)); });
 
 // Dirichlet rows (identity) with a right-hand side only there: Jacobi-preconditioned Lanczos
 // methods break down in the first step (r0 . r = 0) and must restart, not fail.
