@@ -6,9 +6,11 @@
 #include <stdexcept>
 
 #include "greenwater/kernels/poisson_rows.hpp"
+#include "instantiation_backend.hpp"
 
 namespace gw {
 
+#ifdef GW_DEFINE_NON_TEMPLATES
 NeumannForm parse_neumann_form(const std::string& name) {
   if (name == "finite_difference") return NeumannForm::finite_difference;
   if (name == "taylor") return NeumannForm::taylor;
@@ -29,6 +31,7 @@ PoissonStorage parse_poisson_storage(const std::string& name) {
   if (name == "stored") return PoissonStorage::stored;
   throw std::invalid_argument("unknown storage '" + name + "'; choose 'stored' or 'matrix_free'");
 }
+#endif
 
 namespace {
 
@@ -41,8 +44,8 @@ Mat<Dim, Real> inverse_or_zero(const Mat<Dim, Real>& m) {
 
 }  // namespace
 
-template <int Dim, class Real>
-PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBoundary<Dim, Real> boundary,
+template <int Dim, class Real, class B>
+PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBoundary<Dim, Real> boundary,
                                             PoissonCoefficients<Dim, Real> coefficients, PoissonOptions options)
     : ops_(ops), n_(ops.size()), bc_(std::move(boundary)), options_(options) {
   const std::size_t n = static_cast<std::size_t>(n_);
@@ -136,15 +139,17 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   cb_.assign(v == LaplacianVariant::full_inverse ? n : 0, Mat<Dim, Real>::Zero());
   laplacian_factor_.assign(n, Real(0));
   clip_.assign(n, options_.positive_stencil == PositiveStencil::all ? 1 : 0);
+  const NeighbourView nbv = view(nb);
   if (options_.positive_stencil == PositiveStencil::next_to_dirichlet)
     for (Index i = 0; i < n_; ++i)
-      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1] && !clip_[i]; ++k)
-        clip_[i] = bc_.kind[nb.indices[k]] == BoundaryCondition::dirichlet;
+      for_each_neighbour_index(nbv, i, [&](Index, Index j) {
+        clip_[i] = clip_[i] || bc_.kind[j] == BoundaryCondition::dirichlet;
+      });
   if (v == LaplacianVariant::sph) {
     density_.assign(n, Real(0));
     for (Index i = 0; i < n_; ++i) {
       double s = weight(kl, 0.0);
-      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1]; ++k) s += wl((x[nb.indices[k]] - x[i]).norm());
+      for_each_neighbour<Dim, Real>(nbv, x.data(), i, x[i], [&](Index, const Vec<Dim, Real>&, Real r) { s += wl(r); });
       density_[i] = Real(s);
     }
   }
@@ -195,7 +200,9 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   parent_coefficient_.assign(n, Real(1));
   std::vector<Real> shift(n, Real(0));
   const double eps = options_.diagonal_shift;
-  // Rows are independent: set up in parallel, degenerate rows flagged then counted.
+  // Rows are independent: set up in parallel, degenerate rows flagged then counted. The set-up
+  // (this loop, the diagonal below, assemble()) is host work, once per step, on OpenMP; the
+  // products (apply) run on B.
   std::vector<std::uint8_t> degenerate(n, 0);
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const auto k = bc_.kind[i];
@@ -287,8 +294,8 @@ PoissonOperator<Dim, Real>::PoissonOperator(Operators<Dim, Real>& ops, PoissonBo
   });
 }
 
-template <int Dim, class Real>
-typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::row(Index i) const {
+template <int Dim, class Real, class B>
+typename PoissonOperator<Dim, Real, B>::Row PoissonOperator<Dim, Real, B>::row(Index i) const {
   const auto& x = ops_.positions();
   const NeighbourLists& nb = ops_.neighbours();
   const double h = double(ops_.radius());
@@ -332,8 +339,8 @@ typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::row(Index i
   return out;
 }
 
-template <int Dim, class Real>
-typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::interior_coefficients(Index i,
+template <int Dim, class Real, class B>
+typename PoissonOperator<Dim, Real, B>::Row PoissonOperator<Dim, Real, B>::interior_coefficients(Index i,
                                                                                           double& total) const {
   const auto& x = ops_.positions();
   const NeighbourLists& nb = ops_.neighbours();
@@ -382,8 +389,8 @@ typename PoissonOperator<Dim, Real>::Row PoissonOperator<Dim, Real>::interior_co
   return out;
 }
 
-template <int Dim, class Real>
-CsrMatrix<Real> PoissonOperator<Dim, Real>::assemble() const {
+template <int Dim, class Real, class B>
+CsrMatrix<Real, B> PoissonOperator<Dim, Real, B>::assemble() const {
   // rows in parallel (each independent), then concatenated in order: deterministic
   std::vector<std::vector<std::pair<Index, double>>> rows(static_cast<std::size_t>(n_));
   auto* rp = rows.data();
@@ -421,7 +428,7 @@ CsrMatrix<Real> PoissonOperator<Dim, Real>::assemble() const {
       else out.push_back(v);
     }
   });
-  CsrMatrix<Real> m;
+  CsrMatrix<Real, B> m;
   m.rows = n_;
   m.offsets.assign(static_cast<std::size_t>(n_) + 1, 0);
   for (Index i = 0; i < n_; ++i) m.offsets[i + 1] = m.offsets[i] + static_cast<Index>(rows[i].size());
@@ -441,8 +448,8 @@ CsrMatrix<Real> PoissonOperator<Dim, Real>::assemble() const {
 }
 
 /// Launches the sum-version kernels of poisson_rows.hpp with the weighting function as a type.
-template <int Dim, class Real>
-struct PoissonOperator<Dim, Real>::SumRows {
+template <int Dim, class Real, class B>
+struct PoissonOperator<Dim, Real, B>::SumRows {
   const PoissonOperator& op;
   SumPoissonRowData<Dim, Real> data() const {
     return {reinterpret_cast<const std::uint8_t*>(op.bc_.kind.data()),
@@ -468,9 +475,9 @@ struct PoissonOperator<Dim, Real>::SumRows {
     template <class K>
     void operator()(K) const {
       if (s.op.coefficients_.empty())
-        parallel_for(backend::OpenMP{}, s.op.n_, SumPoissonApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), u, y});
+        parallel_for(B{}, s.op.n_, SumPoissonApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), u, y});
       else
-        parallel_for(backend::OpenMP{}, s.op.n_,
+        parallel_for(B{}, s.op.n_,
                      SumPoissonStoredApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), s.op.coefficients_.data(), u, y});
     }
   };
@@ -479,13 +486,13 @@ struct PoissonOperator<Dim, Real>::SumRows {
     Real* coefficients;
     template <class K>
     void operator()(K) const {
-      parallel_for(backend::OpenMP{}, s.op.n_, SumPoissonCoefficientKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), coefficients});
+      parallel_for(B{}, s.op.n_, SumPoissonCoefficientKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), coefficients});
     }
   };
 };
 
-template <int Dim, class Real>
-void PoissonOperator<Dim, Real>::apply(const Real* u, Real* y) const {
+template <int Dim, class Real, class B>
+void PoissonOperator<Dim, Real, B>::apply(const Real* u, Real* y) const {
   if (assembled_) {
     csr_.apply(u, y);
     return;
@@ -494,13 +501,13 @@ void PoissonOperator<Dim, Real>::apply(const Real* u, Real* y) const {
   visit_weighting(options_.weighting.laplacian, typename SumRows::Apply{rows, u, y});
 }
 
-template <int Dim, class Real>
-void PoissonOperator<Dim, Real>::diagonal(Real* d) const {
+template <int Dim, class Real, class B>
+void PoissonOperator<Dim, Real, B>::diagonal(Real* d) const {
   std::copy(diag_.begin(), diag_.end(), d);
 }
 
-template <int Dim, class Real>
-void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) const {
+template <int Dim, class Real, class B>
+void PoissonOperator<Dim, Real, B>::right_hand_side(const Real* values, Real* b) const {
   const auto& x = ops_.positions();
   const double lambda = options_.neumann == NeumannForm::taylor ? options_.lambda_laplacian : 0.0;
   for (Index i = 0; i < n_; ++i) {
@@ -524,8 +531,8 @@ void PoissonOperator<Dim, Real>::right_hand_side(const Real* values, Real* b) co
   }
 }
 
-template <int Dim, class Real>
-std::vector<Index> PoissonOperator<Dim, Real>::unconstrained_clumps() const {
+template <int Dim, class Real, class B>
+std::vector<Index> PoissonOperator<Dim, Real, B>::unconstrained_clumps() const {
   // Union-find over the matrix graph: an interior row couples i with all its neighbours (every
   // variant), a Neumann or Robin row couples the point with its parent, a Dirichlet row nothing.
   std::vector<Index> root(static_cast<std::size_t>(n_));
@@ -562,7 +569,7 @@ std::vector<Index> PoissonOperator<Dim, Real>::unconstrained_clumps() const {
   return reps;
 }
 
-#define GW_INSTANTIATE(D, R) template class PoissonOperator<D, R>;
+#define GW_INSTANTIATE(D, R) template class PoissonOperator<D, R, GW_INSTANTIATION_BACKEND>;
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

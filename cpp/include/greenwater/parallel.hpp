@@ -23,6 +23,10 @@ struct OpenMP {};
 struct Cuda {};
 }  // namespace backend
 
+/// A backend's name, as make_operators and compiled_backends() spell it.
+constexpr const char* backend_name(backend::OpenMP) { return "openmp"; }
+constexpr const char* backend_name(backend::Cuda) { return "cuda"; }
+
 /// Loops shorter than this run on the calling thread: a parallel region costs more than they do.
 constexpr Index parallel_threshold = 4096;
 

@@ -91,9 +91,11 @@ struct PoissonCoefficients {
   std::vector<Real> reaction;                 // kappa, empty: 0
 };
 
-template <int Dim, class Real>
+/// B: the backend of the products (apply) and of the Krylov solve over it; the set-up is host work.
+template <int Dim, class Real, class B = backend::OpenMP>
 class PoissonOperator {
  public:
+  using backend_type = B;
   using VecT = Vec<Dim, Real>;
   PoissonOperator(Operators<Dim, Real>& ops, PoissonBoundary<Dim, Real> boundary,
                   PoissonCoefficients<Dim, Real> coefficients, PoissonOptions options);
@@ -107,7 +109,7 @@ class PoissonOperator {
   void apply(const Real* x, Real* y) const;
   void diagonal(Real* d) const;
   /// The same operator as a CSR matrix.
-  CsrMatrix<Real> assemble() const;
+  CsrMatrix<Real, B> assemble() const;
   /// b from the problem data: values[i] = f(x_i) on interior points, the boundary value
   /// (g for Dirichlet and Robin, q = du/dn for Neumann) on boundary points.
   void right_hand_side(const Real* values, Real* b) const;
@@ -141,7 +143,7 @@ class PoissonOperator {
   std::vector<std::uint8_t> clip_;  // per row: the positive-stencil clamp applies
   std::vector<Real> coefficients_;  // stored storage: s_i a_ij aligned with the neighbour lists
   bool assembled_ = false;
-  CsrMatrix<Real> csr_;
+  CsrMatrix<Real, B> csr_;
   Index degenerate_ = 0;
 };
 

@@ -8,8 +8,10 @@
 
 namespace gw {
 
-template <class Real>
+/// B: the backend whose parallel_for applies it (the storage is host vectors for now).
+template <class Real, class B = backend::OpenMP>
 struct CsrMatrix {
+  using backend_type = B;
   Index rows = 0;
   std::vector<Index> offsets{0};
   std::vector<Index> columns;
@@ -22,7 +24,7 @@ struct CsrMatrix {
     const Index* o = offsets.data();
     const Index* c = columns.data();
     const Real* v = values.data();
-    parallel_for(backend::OpenMP{}, rows, [=](Index i) {
+    parallel_for(B{}, rows, [=] GW_HOST_DEVICE(Index i) {
       Real s(0);
       for (Index k = o[i]; k < o[i + 1]; ++k) s += v[k] * x[c[k]];
       y[i] = s;

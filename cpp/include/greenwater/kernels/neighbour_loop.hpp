@@ -19,4 +19,12 @@ GW_HOST_DEVICE inline void for_each_neighbour(const NeighbourView& nb, const Vec
   }
 }
 
+/// Calls body(k, j) for every neighbour j of i, k its entry in the lists: for pair bodies that
+/// need no geometry, or that keep per-entry data (aligned with the lists) of their own.
+template <class Body>
+GW_HOST_DEVICE inline void for_each_neighbour_index(const NeighbourView& nb, Index i, Body&& body) {
+  const Index end = nb.offsets[i + 1];
+  for (Index k = nb.offsets[i]; k < end; ++k) body(k, nb.indices[k]);
+}
+
 }  // namespace gw

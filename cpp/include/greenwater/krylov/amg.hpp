@@ -10,6 +10,9 @@
 // (Vanek, Mandel & Brezina 1996; rho bounded by Gershgorin); restriction R = P^T; Galerkin coarse
 // matrix R A P; dense LU on the coarsest level. Cycle: V(1, 1) with damped Jacobi (parallel,
 // deterministic).
+// Backend: the cycle's vector kernels and matrix products run on B; the set-up (aggregation,
+// the Galerkin products with their per-thread scratch and sorted rows, the LU) is host work,
+// done once per step on the OpenMP backend.
 // Written for the non-symmetric rows of §3.6 (Dirichlet identity rows, two-point Neumann rows):
 // nothing here assumes symmetry, only non-zero diagonals.
 #pragma once
@@ -44,8 +47,8 @@ namespace amg_detail {
 
 /// C = A B, rows in parallel (symbolic pass, then numeric), each row's columns sorted:
 /// deterministic whatever the thread count.
-template <class Real>
-CsrMatrix<Real> multiply(const CsrMatrix<Real>& a, const CsrMatrix<Real>& b, Index b_cols) {
+template <class Real, class B>
+CsrMatrix<Real, B> multiply(const CsrMatrix<Real, B>& a, const CsrMatrix<Real, B>& b, Index b_cols) {
   struct Scratch {  // per thread: a marker stamped with a counter that never repeats
     std::vector<std::int64_t> mark;
     std::vector<Real> acc;
@@ -80,11 +83,16 @@ CsrMatrix<Real> multiply(const CsrMatrix<Real>& a, const CsrMatrix<Real>& b, Ind
   const Index n = a.rows;
   std::vector<Index> bound(static_cast<std::size_t>(n) + 1, 0), count(static_cast<std::size_t>(n), 0);
   Index* bp = bound.data();
-  parallel_for(backend::OpenMP{}, n, [&](Index i) {
-    Index s = 0;
-    for (Index k = a.offsets[i]; k < a.offsets[i + 1]; ++k) s += b.offsets[a.columns[k] + 1] - b.offsets[a.columns[k]];
-    bp[i + 1] = s;
-  });
+  {
+    const Index* ao = a.offsets.data();
+    const Index* ac = a.columns.data();
+    const Index* bo = b.offsets.data();
+    parallel_for(backend::OpenMP{}, n, [=](Index i) {
+      Index s = 0;
+      for (Index k = ao[i]; k < ao[i + 1]; ++k) s += bo[ac[k] + 1] - bo[ac[k]];
+      bp[i + 1] = s;
+    });
+  }
   for (Index i = 0; i < n; ++i) bp[i + 1] += bp[i];
   std::vector<Index> tc(static_cast<std::size_t>(bp[n]));
   std::vector<Real> tv(static_cast<std::size_t>(bp[n]));
@@ -102,7 +110,7 @@ CsrMatrix<Real> multiply(const CsrMatrix<Real>& a, const CsrMatrix<Real>& b, Ind
     }
     cnt[i] = static_cast<Index>(s.cols.size());
   });
-  CsrMatrix<Real> c;
+  CsrMatrix<Real, B> c;
   c.rows = n;
   c.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
   Index* off = c.offsets.data();
@@ -111,16 +119,16 @@ CsrMatrix<Real> multiply(const CsrMatrix<Real>& a, const CsrMatrix<Real>& b, Ind
   c.values.resize(static_cast<std::size_t>(off[n]));
   Index* cc = c.columns.data();
   Real* cv = c.values.data();
-  parallel_for(backend::OpenMP{}, n, [&](Index i) {
+  parallel_for(backend::OpenMP{}, n, [=](Index i) {
     std::copy(tcp + bp[i], tcp + bp[i] + cnt[i], cc + off[i]);
     std::copy(tvp + bp[i], tvp + bp[i] + cnt[i], cv + off[i]);
   });
   return c;
 }
 
-template <class Real>
-CsrMatrix<Real> transpose(const CsrMatrix<Real>& a, Index cols) {
-  CsrMatrix<Real> t;
+template <class Real, class B>
+CsrMatrix<Real, B> transpose(const CsrMatrix<Real, B>& a, Index cols) {
+  CsrMatrix<Real, B> t;
   t.rows = cols;
   t.offsets.assign(static_cast<std::size_t>(cols) + 1, 0);
   for (Index c : a.columns) ++t.offsets[c + 1];
@@ -137,22 +145,61 @@ CsrMatrix<Real> transpose(const CsrMatrix<Real>& a, Index cols) {
   return t;
 }
 
+// The cycle's per-row kernels (functors: nvcc's device lambdas cannot live in private members).
+/// x = w D^-1 b: the first damped-Jacobi sweep from x = 0.
+template <class Real>
+struct JacobiStart {
+  Real w;
+  const Real* inv;
+  const Real* b;
+  Real* x;
+  GW_HOST_DEVICE void operator()(Index i) const { x[i] = w * inv[i] * b[i]; }
+};
+/// x += w D^-1 (b - A x), with A x in ax.
+template <class Real>
+struct JacobiSweep {
+  Real w;
+  const Real* inv;
+  const Real* b;
+  const Real* ax;
+  Real* x;
+  GW_HOST_DEVICE void operator()(Index i) const { x[i] += w * inv[i] * (b[i] - ax[i]); }
+};
+/// r = b - r (r holding A x).
+template <class Real>
+struct ResidualInPlace {
+  const Real* b;
+  Real* r;
+  GW_HOST_DEVICE void operator()(Index i) const { r[i] = b[i] - r[i]; }
+};
+/// x += c y.
+template <class Real>
+struct AddScaled {
+  Real c;
+  const Real* y;
+  Real* x;
+  GW_HOST_DEVICE void operator()(Index i) const { x[i] += c * y[i]; }
+};
+
 }  // namespace amg_detail
 
-template <class Real>
+template <class Real, class B = backend::OpenMP>
 class AmgPreconditioner {
+  using Matrix = CsrMatrix<Real, B>;
+
  public:
-  explicit AmgPreconditioner(CsrMatrix<Real> a, AmgOptions o = {}) : options_(o) {
+  using backend_type = B;
+  explicit AmgPreconditioner(Matrix a, AmgOptions o = {}) : options_(o) {
     levels_.emplace_back();
     levels_.back().a = std::move(a);
     // stop at the coarsest size, or where the Galerkin matrices fill in (a quarter dense): there
     // aggregation stalls and the products cost more than the LU
-    auto filled = [](const CsrMatrix<Real>& m) { return double(m.values.size()) > 0.25 * double(m.rows) * double(m.rows); };
+    auto filled = [](const Matrix& m) { return double(m.values.size()) > 0.25 * double(m.rows) * double(m.rows); };
     while (static_cast<int>(levels_.size()) < o.max_levels && levels_.back().a.rows > o.coarsest && !filled(levels_.back().a)) {
       if (!coarsen()) break;
     }
     for (Level& l : levels_) prepare(l);
-    const CsrMatrix<Real>& c = levels_.back().a;
+    const Matrix& c = levels_.back().a;
     // aggregation that stalls above the coarsest size leaves a level too big for a dense LU:
     // there the coarse solve is Jacobi sweeps
     direct_ = c.rows <= 4 * o.coarsest;
@@ -178,7 +225,7 @@ class AmgPreconditioner {
 
  private:
   struct Level {
-    CsrMatrix<Real> a, p, r;  // p: this level to the next coarser one's prolongation (empty on the coarsest)
+    Matrix a, p, r;  // p: this level to the next coarser one's prolongation (empty on the coarsest)
     std::vector<Real> inv_diag;
     mutable std::vector<Real> res, bc, xc;
   };
@@ -194,7 +241,7 @@ class AmgPreconditioner {
   /// Builds the next level from the last; false if aggregation no longer reduces the size.
   bool coarsen() {
     Level& f = levels_.back();
-    const CsrMatrix<Real>& a = f.a;
+    const Matrix& a = f.a;
     const Index n = a.rows;
     std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
     for (Index i = 0; i < n; ++i)
@@ -253,7 +300,7 @@ class AmgPreconditioner {
     // smoothed prolongator P = (I - w D^-1 A) P0, w = 4 / (3 rho(D^-1 A))
     const double rho = spectral_radius(a, diag);
     const Real w = Real(4.0 / (3.0 * std::max(rho, 1e-12)));
-    CsrMatrix<Real> p0;
+    Matrix p0;
     p0.rows = n;
     p0.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
     for (Index i = 0; i < n; ++i) {
@@ -264,8 +311,8 @@ class AmgPreconditioner {
       p0.offsets[i + 1] = static_cast<Index>(p0.columns.size());
     }
     if (!options_.smoothed_prolongation) {  // P = P0: the Galerkin product only sums entries by aggregate
-      CsrMatrix<Real> r0 = amg_detail::transpose(p0, count);
-      CsrMatrix<Real> coarse0 = amg_detail::multiply(r0, amg_detail::multiply(a, p0, count), count);
+      Matrix r0 = amg_detail::transpose(p0, count);
+      Matrix coarse0 = amg_detail::multiply(r0, amg_detail::multiply(a, p0, count), count);
       f.p = std::move(p0);
       f.r = std::move(r0);
       f.bc.assign(static_cast<std::size_t>(count), Real(0));
@@ -274,7 +321,7 @@ class AmgPreconditioner {
       levels_.back().a = std::move(coarse0);
       return true;
     }
-    CsrMatrix<Real> s = a;  // S = I - w D^-1 A
+    Matrix s = a;  // S = I - w D^-1 A
     for (Index i = 0; i < n; ++i) {
       const Real di = diag[i] != 0 ? Real(w / diag[i]) : Real(0);
       for (Index k = s.offsets[i]; k < s.offsets[i + 1]; ++k) {
@@ -282,10 +329,10 @@ class AmgPreconditioner {
         if (s.columns[k] == i) s.values[k] += Real(1);
       }
     }
-    CsrMatrix<Real> p = amg_detail::multiply(s, p0, count);
-    CsrMatrix<Real> r = amg_detail::transpose(p, count);
-    CsrMatrix<Real> ap = amg_detail::multiply(a, p, count);
-    CsrMatrix<Real> coarse = amg_detail::multiply(r, ap, count);
+    Matrix p = amg_detail::multiply(s, p0, count);
+    Matrix r = amg_detail::transpose(p, count);
+    Matrix ap = amg_detail::multiply(a, p, count);
+    Matrix coarse = amg_detail::multiply(r, ap, count);
     f.p = std::move(p);
     f.r = std::move(r);
     f.bc.assign(static_cast<std::size_t>(count), Real(0));
@@ -296,7 +343,7 @@ class AmgPreconditioner {
   }
 
   /// Gershgorin bound of rho(D^-1 A): max_i sum_j |a_ij| / |a_ii| (2 for a Laplacian's rows).
-  static double spectral_radius(const CsrMatrix<Real>& a, const std::vector<double>& diag) {
+  static double spectral_radius(const Matrix& a, const std::vector<double>& diag) {
     double r = 0;
     for (Index i = 0; i < a.rows; ++i) {
       if (diag[i] == 0) continue;
@@ -314,7 +361,7 @@ class AmgPreconditioner {
     if (l + 1 == static_cast<int>(levels_.size()) && !direct_) {
       const Real w = Real(options_.smoother_weight);
       const Real* inv = lv.inv_diag.data();
-      parallel_for(backend::OpenMP{}, n, [=](Index i) { x[i] = w * inv[i] * b[i]; });
+      parallel_for(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
       for (int s = 1; s < 10; ++s) smooth(lv, b, x);
       return;
     }
@@ -328,15 +375,15 @@ class AmgPreconditioner {
     const Real w = Real(options_.smoother_weight);
     const Real* inv = lv.inv_diag.data();
     Real* res = lv.res.data();
-    parallel_for(backend::OpenMP{}, n, [=](Index i) { x[i] = w * inv[i] * b[i]; });
+    parallel_for(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
     for (int s = 1; s < options_.smoothing_steps; ++s) smooth(lv, b, x);
     lv.a.apply(x, res);
-    parallel_for(backend::OpenMP{}, n, [=](Index i) { res[i] = b[i] - res[i]; });
+    parallel_for(B{}, n, amg_detail::ResidualInPlace<Real>{b, res});
     lv.r.apply(res, lv.bc.data());
     cycle(l + 1, lv.bc.data(), lv.xc.data());
     lv.p.apply(lv.xc.data(), res);
     const Real over = Real(options_.smoothed_prolongation ? 1.0 : options_.over_correction);
-    parallel_for(backend::OpenMP{}, n, [=](Index i) { x[i] += over * res[i]; });
+    parallel_for(B{}, n, amg_detail::AddScaled<Real>{over, res, x});
     for (int s = 0; s < options_.smoothing_steps; ++s) smooth(lv, b, x);
   }
 
@@ -347,7 +394,7 @@ class AmgPreconditioner {
     lv.a.apply(x, res);
     const Real w = Real(options_.smoother_weight);
     const Real* inv = lv.inv_diag.data();
-    parallel_for(backend::OpenMP{}, n, [=](Index i) { x[i] += w * inv[i] * (b[i] - res[i]); });
+    parallel_for(B{}, n, amg_detail::JacobiSweep<Real>{w, inv, b, res, x});
   }
 
   AmgOptions options_;

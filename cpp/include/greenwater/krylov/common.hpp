@@ -6,10 +6,14 @@
 //   Preconditioner: void apply(const Real* r, Real* z) const;                         z = M^-1 r
 // Dot products accumulate in double in a fixed order (parallel_sum): results reproduce bit
 // for bit whatever the thread count.
+//
+// The backend is a type: an operator that names one (`using backend_type = B;`) has its
+// solver's vector kernels launched there; an operator that names none runs on OpenMP.
 #pragma once
 
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "greenwater/parallel.hpp"
@@ -24,6 +28,18 @@ struct Control {
   /// iteration (for the solver-comparison charts of figure 5.14).
   const void* exact = nullptr;
 };
+
+/// The backend an operator's vectors live on: Op::backend_type, or OpenMP.
+template <class Op, class = void>
+struct backend_of {
+  using type = backend::OpenMP;
+};
+template <class Op>
+struct backend_of<Op, std::void_t<typename Op::backend_type>> {
+  using type = typename Op::backend_type;
+};
+template <class Op>
+using backend_of_t = typename backend_of<Op>::type;
 
 enum class Status { converged, max_iterations, breakdown, not_finite };
 
@@ -49,17 +65,19 @@ struct Result {
 };
 
 /// No preconditioning.
-template <class Real>
+template <class Real, class B = backend::OpenMP>
 struct IdentityPreconditioner {
+  using backend_type = B;
   Index n;
   void apply(const Real* r, Real* z) const {
-    parallel_for(backend::OpenMP{}, n, [=](Index i) { z[i] = r[i]; });
+    parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { z[i] = r[i]; });
   }
 };
 
 /// Jacobi (diagonal) preconditioning, the thesis's choice (appendix D): z_i = r_i / A_ii.
-template <class Real>
+template <class Real, class B = backend::OpenMP>
 struct JacobiPreconditioner {
+  using backend_type = B;
   std::vector<Real> inverse_diagonal;
   template <class Op>
   explicit JacobiPreconditioner(const Op& a) : inverse_diagonal(static_cast<std::size_t>(a.size())) {
@@ -68,60 +86,63 @@ struct JacobiPreconditioner {
   }
   void apply(const Real* r, Real* z) const {
     const Real* m = inverse_diagonal.data();
-    parallel_for(backend::OpenMP{}, static_cast<Index>(inverse_diagonal.size()), [=](Index i) { z[i] = m[i] * r[i]; });
+    parallel_for(B{}, static_cast<Index>(inverse_diagonal.size()), [=] GW_HOST_DEVICE(Index i) { z[i] = m[i] * r[i]; });
   }
 };
 
-// ---- vector kernels (OpenMP) ------------------------------------------------------------------
+// ---- vector kernels, on backend B -------------------------------------------------------------------
 
-template <class Real>
+template <class B = backend::OpenMP, class Real>
 double dot(Index n, const Real* a, const Real* b) {
-  return parallel_sum<double>(backend::OpenMP{}, n, [=](Index i) { return double(a[i]) * double(b[i]); });
+  return parallel_sum<double>(B{}, n, [=] GW_HOST_DEVICE(Index i) { return double(a[i]) * double(b[i]); });
 }
 
-template <class Real>
+template <class B = backend::OpenMP, class Real>
 double norm(Index n, const Real* a) {
-  return std::sqrt(dot(n, a, a));
+  return std::sqrt(dot<B>(n, a, a));
 }
 
 /// y = a x + b y
-template <class Real>
+template <class B = backend::OpenMP, class Real>
 void axpby(Index n, double a, const Real* x, double b, Real* y) {
   const Real ar = Real(a), br = Real(b);
-  parallel_for(backend::OpenMP{}, n, [=](Index i) { y[i] = ar * x[i] + br * y[i]; });
+  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = ar * x[i] + br * y[i]; });
 }
 
 /// p = r + beta (p - omega v): the search direction of BiCGStab and QMRCGStab.
-template <class Real>
+template <class B = backend::OpenMP, class Real>
 void bicg_direction(Index n, const Real* r, const Real* v, double beta, double omega, Real* p) {
   const Real bt = Real(beta), om = Real(omega);
-  parallel_for(backend::OpenMP{}, n, [=](Index i) { p[i] = r[i] + bt * (p[i] - om * v[i]); });
+  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { p[i] = r[i] + bt * (p[i] - om * v[i]); });
 }
 
-template <class Real>
+template <class B = backend::OpenMP, class Real>
 void copy(Index n, const Real* x, Real* y) {
-  parallel_for(backend::OpenMP{}, n, [=](Index i) { y[i] = x[i]; });
+  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = x[i]; });
 }
 
 /// r = b - A x; returns ||r||.
 template <class Op, class Real>
 double residual(const Op& a, const Real* b, const Real* x, Real* r) {
+  using B = backend_of_t<Op>;
   const Index n = a.size();
   a.apply(x, r);
-  parallel_for(backend::OpenMP{}, n, [=](Index i) { r[i] = b[i] - r[i]; });
-  return norm(n, r);
+  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { r[i] = b[i] - r[i]; });
+  return norm<B>(n, r);
 }
 
 /// Book-keeping shared by the solvers: history, the exact-error monitor, the final residual.
 template <class Op, class Real>
 class Monitor {
+  using B = backend_of_t<Op>;
+
  public:
   Monitor(const Op& a, const Real* b, const Control& c, Result& res)
       : a_(a), b_(b), control_(c), result_(res), n_(a.size()), scratch_(static_cast<std::size_t>(a.size())) {
-    bnorm_ = norm(n_, b);
+    bnorm_ = norm<B>(n_, b);
     if (c.exact) {
       exact_ = static_cast<const Real*>(c.exact);
-      exact_norm_ = norm(n_, exact_);
+      exact_norm_ = norm<B>(n_, exact_);
       if (exact_norm_ == 0.0) exact_norm_ = 1.0;
     }
   }
@@ -136,7 +157,7 @@ class Monitor {
     result_.residual_history.push_back(rel_residual);
     if (exact_ && x) {
       const Real* e = exact_;
-      const double err = std::sqrt(parallel_sum<double>(backend::OpenMP{}, n_, [=](Index i) {
+      const double err = std::sqrt(parallel_sum<double>(B{}, n_, [=] GW_HOST_DEVICE(Index i) {
         const double d = double(x[i]) - double(e[i]);
         return d * d;
       }));

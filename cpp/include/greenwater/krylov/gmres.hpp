@@ -11,6 +11,7 @@ namespace gw::krylov {
 template <class Op, class Pre, class Real>
 Result gmres(const Op& a, const Pre& m, const Real* b, Real* x, const Control& c) {
   const Index n = a.size();
+  using B = backend_of_t<Op>;
   const int mr = c.restart > 0 ? c.restart : 50;
   Result res;
   Monitor<Op, Real> mon(a, b, c, res);
@@ -26,16 +27,16 @@ Result gmres(const Op& a, const Pre& m, const Real* b, Real* x, const Control& c
       y[i] = s / H(i, i);
     }
     std::fill(w.begin(), w.end(), Real(0));
-    for (int j = 0; j < k; ++j) axpby(n, y[j], v[j].data(), 1.0, w.data());
+    for (int j = 0; j < k; ++j) axpby<B>(n, y[j], v[j].data(), 1.0, w.data());
     m.apply(w.data(), z.data());
-    axpby(n, 1.0, z.data(), 1.0, out);
+    axpby<B>(n, 1.0, z.data(), 1.0, out);
   };
   int total = 0;
   double beta = residual(a, b, x, v[0].data());
   res.applications += 1;
   if (mon.relative(beta) <= c.tolerance) return mon.finish(Status::converged, x);
   while (total < c.max_iterations) {
-    axpby(n, 0.0, v[0].data(), 1.0 / beta, v[0].data());
+    axpby<B>(n, 0.0, v[0].data(), 1.0 / beta, v[0].data());
     std::fill(g.begin(), g.end(), 0.0);
     g[0] = beta;
     int k = 0;
@@ -44,10 +45,10 @@ Result gmres(const Op& a, const Pre& m, const Real* b, Real* x, const Control& c
       m.apply(v[k].data(), z.data());
       apply_counted(a, z.data(), v[k + 1].data(), res);
       for (int i = 0; i <= k; ++i) {  // modified Gram-Schmidt
-        H(i, k) = dot(n, v[k + 1].data(), v[i].data());
-        axpby(n, -H(i, k), v[i].data(), 1.0, v[k + 1].data());
+        H(i, k) = dot<B>(n, v[k + 1].data(), v[i].data());
+        axpby<B>(n, -H(i, k), v[i].data(), 1.0, v[k + 1].data());
       }
-      const double hk = norm(n, v[k + 1].data());
+      const double hk = norm<B>(n, v[k + 1].data());
       for (int i = 0; i < k; ++i) {  // previous rotations
         const double t = cs[i] * H(i, k) + sn[i] * H(i + 1, k);
         H(i + 1, k) = -sn[i] * H(i, k) + cs[i] * H(i + 1, k);
@@ -74,7 +75,7 @@ Result gmres(const Op& a, const Pre& m, const Real* b, Real* x, const Control& c
         done = true;
         break;
       }
-      axpby(n, 0.0, v[k + 1].data(), 1.0 / hk, v[k + 1].data());
+      axpby<B>(n, 0.0, v[k + 1].data(), 1.0 / hk, v[k + 1].data());
     }
     form(k, x);
     if (done) return mon.finish(Status::converged, x);
