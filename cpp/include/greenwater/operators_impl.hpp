@@ -26,6 +26,22 @@ class BackendOperators final : public Operators<Dim, Real> {
 
   const char* backend() const override { return name_; }
 
+  // ---- for kernels launched by the caller (the flow solver's step): no staging, every
+  // pointer in B's memory ----
+  const VecT* positions_view() const { return x_.data(); }
+  NeighbourView neighbours_view() const { return nview(); }
+  /// B_i, o_i, B_i o_i, 1/omega_i and the flags of weighting w, computed on first use and cached.
+  ConstStencilView<Dim, Real> stencil_view(Weighting w) { return view_of(stencil(w)); }
+  /// eq. (3.10) for a scalar field.
+  void launch_gradient(Weighting w, StridedSpan<const Real> f, VecT* out) { gradient_into(w, f, out); }
+  /// eq. (3.23).
+  void launch_divergence(Weighting w, const VecT* u, Real* out) { with_weighting<DivergenceKernel>(w, u, out); }
+  /// eq. (3.46).
+  void launch_neighbourhood_volume(Weighting w, Real* out) {
+    const Stencil& s = stencil(w);
+    parallel_for(B{}, this->size(), NeighbourhoodVolumeKernel<Dim, Real>{x_.data(), nview(), s.bo.data(), out});
+  }
+
   void renormalisation(Weighting w, MatT* b, VecT* o, VecT* bo, Real* inv_omega, std::uint8_t* quality) override {
     const Stencil& s = stencil(w);
     const std::size_t n = static_cast<std::size_t>(this->size());
@@ -125,9 +141,8 @@ class BackendOperators final : public Operators<Dim, Real> {
   }
 
   void neighbourhood_volume(Weighting w, Real* out) override {
-    const Stencil& s = stencil(w);
     Output<B, Real> o(out, n());
-    parallel_for(B{}, this->size(), NeighbourhoodVolumeKernel<Dim, Real>{x_.data(), nview(), s.bo.data(), o.data()});
+    launch_neighbourhood_volume(w, o.data());
     o.finish();
   }
 
@@ -223,5 +238,15 @@ class BackendOperators final : public Operators<Dim, Real> {
   Mirror<B, Index> nb_offsets_, nb_indices_;
   std::array<Stencil, static_cast<std::size_t>(Weighting::count)> stencils_;
 };
+
+// Instantiated once, in cpp/src/operators.cpp (OpenMP) and cpp/cuda/operators_cuda.cu (CUDA).
+#define GW_INSTANTIATE(D, R) extern template class BackendOperators<backend::OpenMP, D, R>;
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+#ifdef __CUDACC__
+#define GW_INSTANTIATE(D, R) extern template class BackendOperators<backend::Cuda, D, R>;
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+#endif
 
 }  // namespace gw

@@ -1,10 +1,11 @@
 // Step 13 of §4.1: Lagrangian advection, (3.87)-(3.89).
 #include "greenwater/solver/fluid_solver.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::advect(Real dt) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::advect(Real dt) {
   const SolverSettings& st = settings_;
   const Index nf = n_fluid_;
   const bool history = steps_ > 0;
@@ -22,7 +23,7 @@ void FluidSolver<Dim, Real>::advect(Real dt) {
   }
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::advect(R);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::advect(R);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

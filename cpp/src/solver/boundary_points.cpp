@@ -3,8 +3,10 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "greenwater/kernels/boundary_points.hpp"
 #include "greenwater/parallel.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
@@ -31,8 +33,8 @@ std::int64_t cell_key(const Vec<Dim, Real>& x, Real cell, int shift0 = 0, int sh
 /// projecting onto one vertex of a convex corner) are dropped, in index order (deterministic).
 /// Velocity of the boundary point (table 2.1): no-slip u_b = g; free-slip u_b = the parent's
 /// tangential velocity plus the wall's normal velocity.
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::generate_boundary_points() {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::generate_boundary_points() {
   using CP = ClosestPoint<Dim, Real>;
   cloud_.resize(n_fluid_);  // step 1: last step's boundary points are discarded
   const Index nf = n_fluid_;
@@ -132,40 +134,19 @@ void FluidSolver<Dim, Real>::generate_boundary_points() {
 /// point it came from if the nearest point says it is not behind); a point closer than the
 /// clearance to the inside of a wall face is moved out to the clearance. Its velocity relative
 /// to the wall loses the component into the wall.
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::enforce_walls(const std::vector<VecT>& before) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::enforce_walls(const std::vector<VecT>& before) {
   const Real clear = Real(settings_.wall_clearance) * delta_;
   const Real reach = Real(3) * delta_ + clear;
-  VecT* x = cloud_.position.data();
-  VecT* u = cloud_.velocity.data();
-  const VecT* x0 = before.data();
-  for (std::size_t p = 0; p < patches_.size(); ++p) {
-    const PatchView<Dim, Real> s = patches_[p].view();
-    const VecT g = walls_[p].surface_velocity;
-    parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
-      // up to d passes: in a corner, pushing a point off one face may leave it too close to another
-      for (int pass = 0; pass < Dim; ++pass) {
-        const ClosestPoint<Dim, Real> c = closest_point(s, x[i], reach);
-        if (!c.found()) return;
-        bool touching = false;
-        if (pass == 0 && segment_crosses(s, x0[i], x[i])) {
-          x[i] = c.signed_distance > Real(0) ? VecT(c.point - clear * c.normal) : x0[i];
-          touching = true;
-        } else if (c.feature == Feature::interior && c.signed_distance > -clear * Real(1.01)) {
-          if (c.signed_distance > -clear) x[i] = c.point - clear * c.normal;
-          touching = true;  // a point resting at the clearance also loses its velocity into the wall
-        }
-        if (!touching) return;
-        const Real un = (u[i] - g).dot(c.normal);
-        if (un > Real(0)) u[i] -= un * c.normal;
-      }
-    });
-  }
+  for (std::size_t p = 0; p < patches_.size(); ++p)
+    parallel_for(B{}, n_fluid_,
+                 WallConstraintKernel<Dim, Real>{patches_[p].view(), walls_[p].surface_velocity, clear, reach, before.data(),
+                                                 cloud_.position.data(), cloud_.velocity.data()});
 }
 
 #define GW_INSTANTIATE(D, R)                                          \
-  template void FluidSolver<D, R>::generate_boundary_points();        \
-  template void FluidSolver<D, R>::enforce_walls(const std::vector<Vec<D, R>>&);
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::generate_boundary_points();        \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::enforce_walls(const std::vector<Vec<D, R>>&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

@@ -2,14 +2,15 @@
 #include "greenwater/solver/fluid_solver.hpp"
 
 #include "solver_internal.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
 using detail::compact;
 
 /// Step 15 of §4.1: points outside the domain box, or with non-finite state, are removed.
-template <int Dim, class Real>
-Index FluidSolver<Dim, Real>::remove_outside() {
+template <int Dim, class Real, class B>
+Index FluidSolver<Dim, Real, B>::remove_outside() {
   std::vector<Index> keep;
   keep.reserve(static_cast<std::size_t>(n_fluid_));
   for (Index i = 0; i < n_fluid_; ++i) {
@@ -33,7 +34,7 @@ Index FluidSolver<Dim, Real>::remove_outside() {
   return removed;
 }
 
-#define GW_INSTANTIATE(D, R) template Index FluidSolver<D, R>::remove_outside();
+#define GW_INSTANTIATE(D, R) template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::remove_outside();
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

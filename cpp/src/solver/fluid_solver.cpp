@@ -5,13 +5,16 @@
 #include <cmath>
 
 #include "greenwater/krylov.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "greenwater/solver/position_based_dynamics.hpp"
 #include "solver_internal.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
 using detail::require;
 
+#ifdef GW_DEFINE_NON_TEMPLATES
 const char* phase_name(Phase p) {
   switch (p) {
     case Phase::boundary_points: return "boundary_points";
@@ -25,9 +28,10 @@ const char* phase_name(Phase p) {
     default: return "unknown";
   }
 }
+#endif
 
-template <int Dim, class Real>
-FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Real>> patches,
+template <int Dim, class Real, class B>
+FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Real>> patches,
                                     std::vector<WallCondition<Dim, Real>> walls, std::vector<VecT> points,
                                     VecT initial_velocity)
     : settings_(std::move(s)), patches_(std::move(patches)), walls_(std::move(walls)) {
@@ -78,11 +82,11 @@ FluidSolver<Dim, Real>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, Rea
   free_surface_normal_.assign(static_cast<std::size_t>(n_fluid_), VecT::Zero());
 }
 
-template <int Dim, class Real>
-FluidSolver<Dim, Real>::~FluidSolver() = default;
+template <int Dim, class Real, class B>
+FluidSolver<Dim, Real, B>::~FluidSolver() {}  // out of line: StepState holds a BackendOperators, complete here
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::set_fluid_velocity(const std::vector<VecT>& u) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::set_fluid_velocity(const std::vector<VecT>& u) {
   if (static_cast<Index>(u.size()) != n_fluid_)
     throw std::invalid_argument("set_fluid_velocity: expected " + std::to_string(n_fluid_) + " velocities (one per fluid point), got " +
                                 std::to_string(u.size()));
@@ -91,8 +95,8 @@ void FluidSolver<Dim, Real>::set_fluid_velocity(const std::vector<VecT>& u) {
 }
 
 
-template <int Dim, class Real>
-StepReport FluidSolver<Dim, Real>::step(double max_dt) {
+template <int Dim, class Real, class B>
+StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
   detail::PhaseTimer timer{phase_times_};
   StepReport rep;
   sort_points();
@@ -102,7 +106,7 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   timer.lap(Phase::neighbours);
   detect_free_surface(*state_.operators);  // steps 6-7
   timer.lap(Phase::free_surface);
-  Real dt = choose_time_step(state_.operators->neighbours(), rep.dt_limit);
+  Real dt = choose_time_step(state_.operators->neighbours_view(), rep.dt_limit);
   if (double(dt) > max_dt) {
     dt = Real(max_dt);
     rep.dt_limit = "end";
@@ -127,8 +131,8 @@ StepReport FluidSolver<Dim, Real>::step(double max_dt) {
   return rep;
 }
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::finish_step(Real dt, StepReport& rep) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::finish_step(Real dt, StepReport& rep) {
   const Index nf = n_fluid_;
   const Index boundary = cloud_.size() - nf;
   time_ += double(dt);
@@ -149,8 +153,8 @@ void FluidSolver<Dim, Real>::finish_step(Real dt, StepReport& rep) {
       rep.max_divergence = std::max(rep.max_divergence, std::abs(double(state_.divergence[i])));
 }
 
-template <int Dim, class Real>
-double FluidSolver<Dim, Real>::fluid_volume() const {
+template <int Dim, class Real, class B>
+double FluidSolver<Dim, Real, B>::fluid_volume() const {
   const double cell = std::pow(double(delta_), Dim);
   double v = 0;
   for (Index i = 0; i < n_fluid_; ++i) {
@@ -161,15 +165,25 @@ double FluidSolver<Dim, Real>::fluid_volume() const {
   return v;
 }
 
-template <int Dim, class Real>
-double FluidSolver<Dim, Real>::kinetic_energy() const {
+template <int Dim, class Real, class B>
+double FluidSolver<Dim, Real, B>::kinetic_energy() const {
   const double cell = std::pow(double(delta_), Dim);
   double e = 0;
   for (Index i = 0; i < n_fluid_; ++i) e += 0.5 * settings_.density * cell * double(cloud_.velocity[i].squaredNorm());
   return e;
 }
 
-#define GW_INSTANTIATE(D, R) template class FluidSolver<D, R>;
+// Member by member (not `template class`): each phase file instantiates its own members, and a
+// translation unit that includes them all (cpp/cuda/fluid_solver_cuda.cu) must not see a member twice.
+#define GW_INSTANTIATE(D, R)                                                                                    \
+  template FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::FluidSolver(                                           \
+      SolverSettings, std::vector<Patch<D, R>>, std::vector<WallCondition<D, R>>, std::vector<Vec<D, R>>, Vec<D, R>); \
+  template FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::~FluidSolver();                                        \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::set_fluid_velocity(const std::vector<Vec<D, R>>&); \
+  template StepReport FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::step(double);                               \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::finish_step(R, StepReport&);                      \
+  template double FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::fluid_volume() const;                           \
+  template double FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::kinetic_energy() const;
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

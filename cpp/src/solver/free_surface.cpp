@@ -3,8 +3,11 @@
 #include <cmath>
 #include <limits>
 
+#include "greenwater/kernels/free_surface.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "greenwater/parallel.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
@@ -21,77 +24,33 @@ namespace gw {
 /// Default lambda_FS = 0.5 (thesis: 0.3 for h = 2.8 Delta): on a lattice with h = 2.4 Delta the
 /// sum-Laplacian weighting gives V / V_d = 0.06 (2D) / 0.26 (3D) on the surface layer and 0.94 /
 /// 0.88 on the layer below, so 0.5 sits in the middle of the gap in both dimensions.
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::detect_free_surface(BackendOperators<B, Dim, Real>& ops) {
   const Index n = ops.size();
   const Weighting w = default_weighting(LaplacianVariant::sum).laplacian;
-  std::vector<VecT> bo(static_cast<std::size_t>(n));
-  std::vector<std::uint8_t> quality(static_cast<std::size_t>(n));
+  const ConstStencilView<Dim, Real> stencil = ops.stencil_view(w);  // B_i o_i and the flags
   std::vector<Real> volume(static_cast<std::size_t>(n));
-  ops.renormalisation(w, nullptr, nullptr, bo.data(), nullptr, quality.data());
-  ops.neighbourhood_volume(w, volume.data());
+  ops.launch_neighbourhood_volume(w, volume.data());
   const double hd = double(h_ / delta_);
   const Real vd = Real(M_PI * (Dim + 1) / 3.0 * std::pow(hd, Dim));  // (3.48)
   const Real limit = Real(settings_.free_surface_threshold) * vd;
   free_surface_.assign(static_cast<std::size_t>(n_fluid_), 0);
   free_surface_normal_.assign(static_cast<std::size_t>(n_fluid_), VecT::Zero());
   VecT* fsn = free_surface_normal_.data();
-  const NeighbourLists& nb = ops.neighbours();
-  const Index* off = nb.offsets.data();
-  const Index* idx = nb.indices.data();
-  const VecT* x = ops.positions().data();
-  std::uint8_t* fs = free_surface_.data();
-  const VecT* bop = bo.data();
-  const Real* vol = volume.data();
-  const std::uint8_t* q = quality.data();
-  const Real d = delta_;
+  const NeighbourView nb = ops.neighbours_view();
   std::vector<PatchView<Dim, Real>> views;
   for (const auto& p : patches_) views.push_back(p.view());
-  const PatchView<Dim, Real>* pv = views.data();
-  const Index np = static_cast<Index>(views.size());
   if (!settings_.detect_free_surface) return;
-  const Real scan = Real(settings_.scan_radius) * d;
-  parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
-    if (off[i + 1] - off[i] < Dim + 1 || (q[i] & stencil_isolated)) {
-      fs[i] = 1;
-      return;
-    }
-    if (!(vol[i] < limit)) return;  // (3.47): an inner point
-    const Real len = bop[i].norm();
-    if (!(len * d > Real(1e-6))) {
-      fs[i] = 1;
-      return;
-    }
-    // The scan sphere at x + Delta m finds void when it holds no point and does not reach a solid
-    // wall (walls are never void: a point pressed into a corner, whose projections lie just
-    // outside the sphere, or a near-wall point without boundary points must stay inner).
-    // along_wall: only a centre inside the solid blocks (the sphere may touch the wall it runs along).
-    // Void: no point nearer the centre than the scan radius.
-    auto void_at = [&](const VecT& m, bool along_wall) -> bool {
-      const VecT centre = x[i] + d * m;
-      for (Index p = 0; p < np; ++p) {
-        const ClosestPoint<Dim, Real> c = closest_point(pv[p], centre, d);
-        if (c.found() && (c.signed_distance > Real(0) || (!along_wall && c.distance < scan))) return false;
-      }
-      Real nearest2 = std::numeric_limits<Real>::infinity();
-      for (Index k = off[i]; k < off[i + 1]; ++k) nearest2 = std::min(nearest2, (x[idx[k]] - centre).squaredNorm());
-      return !(std::sqrt(nearest2) < scan);
-    };
-    const VecT n = -bop[i] / len;
-    bool scan_void = void_at(n, false);
-    // Next to a wall the normal estimate leans towards the wall (the wall has one row of points,
-    // the fluid several): also scan along the wall, the normal with its wall-normal part removed.
-    for (Index p = 0; p < np && !scan_void; ++p) {
-      const ClosestPoint<Dim, Real> c = closest_point(pv[p], x[i], d);
-      if (!c.found()) continue;
-      VecT t = n - n.dot(c.normal) * c.normal;
-      const Real tl = t.norm();
-      if (tl > Real(0.1)) scan_void = void_at(t / tl, true);
-    }
-    if (!scan_void) return;
-    fs[i] = 1;
-    fsn[i] = n;
-  });
+  // The scan sphere at x + Delta m finds void when it holds no point and does not reach a solid
+  // wall (walls are never void: a point pressed into a corner, whose projections lie just
+  // outside the sphere, or a near-wall point without boundary points must stay inner).
+  // Next to a wall the normal estimate leans towards the wall (the wall has one row of points,
+  // the fluid several): the sphere is also tried along the wall, the normal with its wall-normal
+  // part removed (there it may touch the wall it runs along; only a centre inside blocks).
+  parallel_for(B{}, n_fluid_,
+               FreeSurfaceScanKernel<Dim, Real>{ops.positions_view(), nb, stencil.renormalised_offset, volume.data(), stencil.quality,
+                                                views.data(), static_cast<Index>(views.size()), limit, delta_,
+                                                Real(settings_.scan_radius) * delta_, free_surface_.data(), fsn});
   // Free-surface normals next to walls (3.53 uses them for the hydrostatic extrapolation): for
   // each wall with a boundary point in the stencil, the normal loses its part into the wall (a
   // free surface cannot face a wall), and a normal within 15 degrees of parallel to the wall
@@ -101,25 +60,8 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   // and drive a surface jostle, measured on the still-water tanks (no positive-stencil clamp):
   // 2D H/20 2.2 % -> 0.9 % of sqrt(g H) with the into-wall rule; 3D Delta = 25 mm 4.1 % -> 0.11 %
   // with both rules (p = 0 on the surface points: 0.11 % too, but first-order pressure).
-  const VecT* nrm = cloud_.normal.data();
-  const Index nfl = n_fluid_;
-  parallel_for(backend::OpenMP{}, n_fluid_, [=](Index i) {
-    if (!fs[i]) return;
-    VecT m = fsn[i];
-    VecT seen[3];
-    int count = 0;
-    for (Index k = off[i]; k < off[i + 1]; ++k) {
-      const Index b = idx[k];
-      if (b < nfl) continue;
-      bool repeat = false;
-      for (int c = 0; c < count; ++c) repeat |= seen[c].dot(nrm[b]) > Real(0.99);
-      if (repeat || count == 3) continue;
-      seen[count++] = nrm[b];
-      const Real into = m.dot(nrm[b]);
-      if (into > Real(0) || std::abs(into) < Real(0.25)) m -= into * nrm[b];
-    }
-    fsn[i] = m;
-  });
+  parallel_for(B{}, n_fluid_,
+               FreeSurfaceWallNormalKernel<Dim, Real>{nb, cloud_.normal.data(), n_fluid_, free_surface_.data(), fsn});
   for (Index i = 0; i < n_fluid_; ++i) {
     const Real l = fsn[i].norm();  // zero for droplets and fragments (p = p_air exactly)
     fsn[i] = l > Real(0.1) ? VecT(fsn[i] / l) : VecT::Zero();
@@ -127,7 +69,7 @@ void FluidSolver<Dim, Real>::detect_free_surface(Operators<Dim, Real>& ops) {
   for (Index i = 0; i < n_fluid_; ++i) cloud_.kind[i] = free_surface_[i] ? PointKind::free_surface : PointKind::fluid;
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::detect_free_surface(Operators<D, R>&);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::detect_free_surface(BackendOperators<GW_INSTANTIATION_BACKEND, D, R>&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

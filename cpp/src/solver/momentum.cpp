@@ -2,29 +2,28 @@
 // by BDF1, BDF2 or the Adams-Bashforth form (table 3.1).
 #include "greenwater/solver/fluid_solver.hpp"
 
-#include <Eigen/Eigenvalues>
-
+#include "greenwater/kernels/momentum.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "greenwater/parallel.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::momentum(Real dt) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::momentum(Real dt) {
   const SolverSettings& st = settings_;
   const Index nf = n_fluid_;
   const Index n = cloud_.size();
-  Operators<Dim, Real>& ops = *state_.operators;
+  BackendOperators<B, Dim, Real>& ops = *state_.operators;
   const Real rho = Real(st.density), nu = Real(st.viscosity);
   // A point whose gradient stencil is ill-conditioned (all neighbours nearly on a line or plane:
   // the tip of a jet, a droplet) gets no pressure force: it flies ballistically. Its ridge-
   // regularised gradient is bounded but can still be orders of magnitude off.
-  std::vector<std::uint8_t> gradient_flags(static_cast<std::size_t>(n));
-  std::vector<Mat<Dim, Real>> renorm(static_cast<std::size_t>(n));
-  ops.renormalisation(state_.weighting.gradient, renorm.data(), nullptr, nullptr, nullptr, gradient_flags.data());
+  const ConstStencilView<Dim, Real> stencil = ops.stencil_view(state_.weighting.gradient);  // B_i and the flags
   std::vector<std::uint8_t> no_force(static_cast<std::size_t>(nf));
-  for (Index i = 0; i < nf; ++i) no_force[i] = (gradient_flags[i] & (stencil_isolated | stencil_ill_conditioned)) != 0;
+  for (Index i = 0; i < nf; ++i) no_force[i] = (stencil.quality[i] & (stencil_isolated | stencil_ill_conditioned)) != 0;
   std::vector<VecT> grad_p(static_cast<std::size_t>(n));
-  ops.gradient(state_.weighting.gradient, StridedSpan<const Real>{cloud_.pressure.data(), n, 1}, grad_p.data());
+  ops.launch_gradient(state_.weighting.gradient, StridedSpan<const Real>{cloud_.pressure.data(), n, 1}, grad_p.data());
   for (Index i = 0; i < nf; ++i)
     if (no_force[i]) grad_p[i] = VecT::Zero();
   // Nearly flat stencils (a filament of spray, a droplet of three points) pass the inverse's
@@ -35,25 +34,8 @@ void FluidSolver<Dim, Real>::momentum(Real dt) {
   // corner with 300 kPa. So (3.10) is kept only along the moment's eigenvectors whose eigenvalue
   // is at least gradient_resolution times the largest (the spread across at least ~0.1 of the
   // spread along); those directions get no pressure force, as an isolated point gets none.
-  if (st.gradient_resolution > 0) {
-    const Real tau = Real(st.gradient_resolution);
-    Mat<Dim, Real>* bm = renorm.data();
-    VecT* gp = grad_p.data();
-    const std::uint8_t* nfp = no_force.data();
-    parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      if (nfp[i]) return;
-      // the renormalisation tensor B_i is the inverse moment: its eigenvalues are 1 / lambda_k
-      using Plain = Eigen::Matrix<Real, Dim, Dim>;
-      Eigen::SelfAdjointEigenSolver<Plain> es;
-      es.computeDirect(Plain(bm[i]));  // closed form for 2x2 and 3x3
-      const auto& mu = es.eigenvalues();  // ascending: mu(0) = 1 / lambda_max
-      if (!(mu(Dim - 1) * tau > mu(0))) return;
-      VecT g = gp[i];
-      for (int k = 0; k < Dim; ++k)
-        if (mu(k) * tau > mu(0)) g -= es.eigenvectors().col(k).dot(g) * es.eigenvectors().col(k);
-      gp[i] = g;
-    });
-  }
+  if (st.gradient_resolution > 0)
+    parallel_for(B{}, nf, GradientResolutionKernel<Dim, Real>{stencil.renormalisation, no_force.data(), Real(st.gradient_resolution), grad_p.data()});
   state_.velocity_start.assign(cloud_.velocity.begin(), cloud_.velocity.begin() + nf);
   state_.acceleration_start.assign(cloud_.acceleration.begin(), cloud_.acceleration.begin() + nf);
   const bool history = steps_ > 0;
@@ -76,7 +58,7 @@ void FluidSolver<Dim, Real>::momentum(Real dt) {
   velocity_previous_ = state_.velocity_start;
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::momentum(R);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::momentum(R);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

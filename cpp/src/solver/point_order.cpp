@@ -4,13 +4,14 @@
 
 #include "greenwater/morton.hpp"
 #include "solver_internal.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
 using detail::compact;
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::sort_points() {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::sort_points() {
   if (steps_ % 25 != 0 || n_fluid_ == 0) return;
   cloud_.resize(n_fluid_);
   const std::vector<Index> order = morton_order<Dim, Real>(Span<const VecT>{cloud_.position.data(), n_fluid_}, h_);
@@ -22,7 +23,7 @@ void FluidSolver<Dim, Real>::sort_points() {
   compact(free_surface_normal_, o);
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::sort_points();
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::sort_points();
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

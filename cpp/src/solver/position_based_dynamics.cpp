@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "greenwater/kernels/position_based_dynamics.hpp"
 #include "greenwater/neighbour_search.hpp"
 #include "greenwater/parallel.hpp"
 #include "greenwater/weighting.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
@@ -76,7 +78,7 @@ Real pbd_wall_weight(Real spacing, Real radius) {
   return wall > 0 ? Real(missing / wall) : Real(1);
 }
 
-template <int Dim, class Real>
+template <int Dim, class Real, class B>
 std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vector<Vec<Dim, Real>>& walls,
                               const PbdSettings<Dim, Real>& s) {
   using V = Vec<Dim, Real>;
@@ -88,7 +90,6 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   const Real h = s.radius;
   const NeighbourLists nb = find_neighbours<Dim, Real>(Span<const V>{x.data(), n}, Real(1.25) * h);
   const Index* off = nb.offsets.data();
-  const Index* idx = nb.indices.data();
   const Real inv_rest = Real(1) / s.rest_density;
   const Real target = s.compression * s.rest_density;
   const Real eps = s.relaxation / (s.spacing * s.spacing);
@@ -100,82 +101,33 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   // update of the same iteration (the positions do not change in between)
   std::vector<Real> pair_factor(static_cast<std::size_t>(off[nf]));
   std::vector<V> dx(static_cast<std::size_t>(nf));
-  V* xp = x.data();
-  Real* rp = rho.data();
-  Real* lp = lambda.data();
-  Real* fp = pair_factor.data();
-  V* dp = dx.data();
-
-  auto density = [=](Index i) {
-    Real r = Kernel::w(Real(0));
-    for (Index k = off[i]; k < off[i + 1]; ++k) {
-      const Index j = idx[k];
-      const Real q = (xp[j] - xp[i]).norm() / h;
-      if (q < 1) r += (j < nf ? Real(1) : ww) * Kernel::w(q);
-    }
-    return r;
-  };
-
+  const PbdCloud<Dim, Real> cloud{x.data(), view(nb), nf, h, ww};
   for (int it = 0; it < s.iterations; ++it) {
     // (3.96)-(3.97): the density (3.92), then lambda_i from the constraint and its gradients, in
-    // one pass over the pairs
-    parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      Real r = Kernel::w(Real(0));
-      V gi = V::Zero();
-      Real sum2 = 0;
-      for (Index k = off[i]; k < off[i + 1]; ++k) {
-        const Index j = idx[k];
-        const V d = xp[i] - xp[j];
-        const Real r_ij = d.norm();
-        const Real q = r_ij / h;
-        if (!(q < 1)) {
-          fp[k] = 0;
-          continue;
-        }
-        const Real wj = j < nf ? Real(1) : ww;
-        r += wj * Kernel::w(q);
-        if (r_ij <= Real(0)) {
-          fp[k] = 0;
-          continue;
-        }
-        const Real f = wj * Kernel::dw(q) / (h * r_ij);
-        fp[k] = f;
-        const V g = f * d * inv_rest;  // grad_i W_ij / rho_rest
-        gi += g;
-        if (j < nf) sum2 += g.squaredNorm();  // wall points do not move: no k = j term
-      }
-      rp[i] = r;
-      const Real c = r / target - Real(1);  // (3.92), clamped near a free surface
-      if (!(c > 0) && !(two_sided && two_sided[i] && c < 0)) {
-        lp[i] = 0;
-        return;
-      }
-      sum2 += gi.squaredNorm();
-      lp[i] = -c / (sum2 + eps);
-    });
-    // (3.98): the position update from the point's and its fluid neighbours' lambdas
-    parallel_for(backend::OpenMP{}, nf, [=](Index i) {
-      V d = V::Zero();
-      for (Index k = off[i]; k < off[i + 1]; ++k) {
-        const Index j = idx[k];
-        d += (lp[i] + lp[j]) * fp[k] * (xp[i] - xp[j]) * inv_rest;
-      }
-      const Real len = d.norm();
-      if (len > max_step) d *= max_step / len;
-      dp[i] = d;
-    });
-    parallel_for(backend::OpenMP{}, nf, [=](Index i) { xp[i] += dp[i]; });
+    // one pass over the pairs; (3.98): the position update from the point's and its fluid
+    // neighbours' lambdas
+    parallel_for(B{}, nf, PbdConstraintKernel<Dim, Real>{cloud, inv_rest, target, eps, two_sided, rho.data(),
+                                                         lambda.data(), pair_factor.data()});
+    parallel_for(B{}, nf, PbdDisplacementKernel<Dim, Real>{cloud, inv_rest, max_step, lambda.data(), pair_factor.data(), dx.data()});
+    parallel_for(B{}, nf, PbdMoveKernel<Dim, Real>{dx.data(), x.data()});
   }
-  parallel_for(backend::OpenMP{}, nf, [=](Index i) { rp[i] = density(i); });
+  parallel_for(B{}, nf, PbdDensityKernel<Dim, Real>{cloud, rho.data()});
   std::copy(x.begin(), x.begin() + nf, fluid.begin());
   return rho;
 }
 
-#define GW_INSTANTIATE(D, R)                                    \
-  template R pbd_rest_density<D, R>(R, R);                      \
-  template R pbd_wall_weight<D, R>(R, R);                       \
-  template std::vector<R> pbd_correct<D, R>(std::vector<Vec<D, R>>&, const std::vector<Vec<D, R>>&, \
-                                            const PbdSettings<D, R>&);
+#ifdef GW_DEFINE_NON_TEMPLATES
+#define GW_INSTANTIATE(D, R)               \
+  template R pbd_rest_density<D, R>(R, R); \
+  template R pbd_wall_weight<D, R>(R, R);
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+#endif
+
+#define GW_INSTANTIATE(D, R)                                                                                    \
+  template std::vector<R> pbd_correct<D, R, GW_INSTANTIATION_BACKEND>(std::vector<Vec<D, R>>&,                \
+                                                                      const std::vector<Vec<D, R>>&,          \
+                                                                      const PbdSettings<D, R>&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

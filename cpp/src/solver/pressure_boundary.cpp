@@ -3,11 +3,12 @@
 #include "greenwater/solver/fluid_solver.hpp"
 
 #include <algorithm>
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::pressure_boundary_conditions() {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::pressure_boundary_conditions() {
   const SolverSettings& st = settings_;
   const Index nf = n_fluid_;
   const Index n = cloud_.size();
@@ -45,7 +46,7 @@ void FluidSolver<Dim, Real>::pressure_boundary_conditions() {
 
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::pressure_boundary_conditions();
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::pressure_boundary_conditions();
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

@@ -5,14 +5,17 @@
 
 #include <algorithm>
 
+#include "greenwater/operators_impl.hpp"
+#include "../instantiation_backend.hpp"
+
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::assemble_pressure_equation(Real dt, StepReport& rep) {
   const SolverSettings& st = settings_;
   const Index nf = n_fluid_;
   const Index n = cloud_.size();
-  Operators<Dim, Real>& ops = *state_.operators;
+  Operators<Dim, Real>& ops = *state_.operators;  // the set-up reads the stencils through the interface
   PoissonOptions popt;
   popt.diagonal_shift = st.diagonal_shift;
   popt.lambda_laplacian = st.lambda_laplacian;
@@ -62,7 +65,7 @@ void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep
         state_.values[i] -= kappa * cloud_.pressure[i];
       }
   }
-  state_.poisson = std::make_unique<PoissonOperator<Dim, Real>>(ops, state_.boundary, state_.coefficients, popt);
+  state_.poisson = std::make_unique<PoissonOperator<Dim, Real, B>>(ops, state_.boundary, state_.coefficients, popt);
   if (!rep.singular) {
     // Every clump needs a Dirichlet point (§3.6.2): a clump without one gets its representative.
     const std::vector<Index> clumps = state_.poisson->unconstrained_clumps();
@@ -84,14 +87,14 @@ void FluidSolver<Dim, Real>::assemble_pressure_equation(Real dt, StepReport& rep
       }
       if (!state_.coefficients.reaction.empty())
         for (Index r : clumps) state_.coefficients.reaction[r >= nf ? cloud_.parent[r] : r] = 0;
-      state_.poisson = std::make_unique<PoissonOperator<Dim, Real>>(ops, state_.boundary, state_.coefficients, popt);
+      state_.poisson = std::make_unique<PoissonOperator<Dim, Real, B>>(ops, state_.boundary, state_.coefficients, popt);
     }
   }
   state_.rhs.resize(static_cast<std::size_t>(n));
   state_.poisson->right_hand_side(state_.values.data(), state_.rhs.data());
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::assemble_pressure_equation(R, StepReport&);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::assemble_pressure_equation(R, StepReport&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

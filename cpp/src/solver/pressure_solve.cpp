@@ -7,11 +7,12 @@
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/krylov/amg.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::solve_pressure(StepReport& rep) {
   const SolverSettings& st = settings_;
   const Index n = cloud_.size();
   std::vector<Real> p(cloud_.pressure);
@@ -30,12 +31,12 @@ void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
   const Index amg_rows = Dim == 2 ? 10000 : 50000;
   const bool use_amg = !rep.singular && (st.preconditioner == "amg" || (st.preconditioner == "auto" && n >= amg_rows));
   if (use_amg) {
-    const krylov::AmgPreconditioner<Real> amg(state_.poisson->assemble());
+    const krylov::AmgPreconditioner<Real, B> amg(state_.poisson->assemble());
     kr = krylov::solve(method, *state_.poisson, amg, state_.rhs.data(), p.data(), control);
   } else if (st.preconditioner != "none") {
-    kr = krylov::solve(method, *state_.poisson, krylov::JacobiPreconditioner<Real>(*state_.poisson), state_.rhs.data(), p.data(), control);
+    kr = krylov::solve(method, *state_.poisson, krylov::JacobiPreconditioner<Real, B>(*state_.poisson), state_.rhs.data(), p.data(), control);
   } else {
-    kr = krylov::solve(method, *state_.poisson, krylov::IdentityPreconditioner<Real>{n}, state_.rhs.data(), p.data(), control);
+    kr = krylov::solve(method, *state_.poisson, krylov::IdentityPreconditioner<Real, B>{n}, state_.rhs.data(), p.data(), control);
   }
   bool finite = true;
   for (Real v : p) finite &= std::isfinite(double(v));
@@ -47,7 +48,7 @@ void FluidSolver<Dim, Real>::solve_pressure(StepReport& rep) {
   cloud_.pressure = p;
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::solve_pressure(StepReport&);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::solve_pressure(StepReport&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

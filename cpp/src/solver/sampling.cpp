@@ -8,11 +8,12 @@
 #include <Eigen/SVD>
 
 #include "greenwater/neighbour_search.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT>& at) const {
+template <int Dim, class Real, class B>
+std::vector<Real> FluidSolver<Dim, Real, B>::sample_pressure(const std::vector<VecT>& at) const {
   const Index n = cloud_.size();
   std::vector<Real> out(at.size(), Real(0));
   if (at.empty() || n == 0) return out;
@@ -26,17 +27,17 @@ std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT
   // within the range of the neighbours' values: with a few points on one side (a jet tip
   // reaching a wall probe) the extrapolated fit gave -24 kPa spikes (Lobovsky 2D, 10 mm).
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
-  using B = Eigen::Matrix<double, Dim + 1, 1>;
+  using Col = Eigen::Matrix<double, Dim + 1, 1>;
   for (std::size_t q = 0; q < at.size(); ++q) {
     M a = M::Zero();
-    B rhs = B::Zero();
+    Col rhs = Col::Zero();
     double sw = 0, sp = 0;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (Index k = nb.offsets[q]; k < nb.offsets[q + 1]; ++k) {
       const Index j = nb.indices[k];
       const VecT d = cloud_.position[j] - at[q];
       const double wj = weight(w, double(d.norm() / h_));
-      B e;
+      Col e;
       e[0] = 1;
       for (int c = 0; c < Dim; ++c) e[c + 1] = double(d[c] / h_);
       a += wj * e * e.transpose();
@@ -56,8 +57,8 @@ std::vector<Real> FluidSolver<Dim, Real>::sample_pressure(const std::vector<VecT
   return out;
 }
 
-template <int Dim, class Real>
-std::vector<Real> FluidSolver<Dim, Real>::wave_elevation(const std::vector<VecT>& at) const {
+template <int Dim, class Real, class B>
+std::vector<Real> FluidSolver<Dim, Real, B>::wave_elevation(const std::vector<VecT>& at) const {
   std::vector<Real> out(at.size(), std::numeric_limits<Real>::quiet_NaN());
   for (std::size_t q = 0; q < at.size(); ++q) {
     Real best = -std::numeric_limits<Real>::infinity();
@@ -72,7 +73,7 @@ std::vector<Real> FluidSolver<Dim, Real>::wave_elevation(const std::vector<VecT>
   return out;
 }
 
-#define GW_INSTANTIATE(D, R) template std::vector<R> FluidSolver<D, R>::sample_pressure(const std::vector<Vec<D, R>>&) const; template std::vector<R> FluidSolver<D, R>::wave_elevation(const std::vector<Vec<D, R>>&) const;
+#define GW_INSTANTIATE(D, R) template std::vector<R> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::sample_pressure(const std::vector<Vec<D, R>>&) const; template std::vector<R> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::wave_elevation(const std::vector<Vec<D, R>>&) const;
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

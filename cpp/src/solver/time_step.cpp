@@ -5,7 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include "greenwater/kernels/time_step.hpp"
 #include "greenwater/parallel.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
@@ -16,46 +18,20 @@ namespace gw {
 /// Delta^2: the bound must have units of time), an acceleration bound sqrt(0.1 Delta / |a|max) (a
 /// point starting from rest moves at most Delta/20 in its first step), growth by at most
 /// max_growth per step, and the user's maximum.
-template <int Dim, class Real>
-Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb, std::string& why) const {
+template <int Dim, class Real, class B>
+Real FluidSolver<Dim, Real, B>::choose_time_step(NeighbourView nb, std::string& why) const {
   const SolverSettings& st = settings_;
   why = "fixed";
   if (st.fixed_time_step) return Real(st.time_step);
   const Index n = n_fluid_;
-  const VecT* x = cloud_.position.data();
   const VecT* u = cloud_.velocity.data();
-  const Index* off = nb.offsets.data();
-  const Index* idx = nb.indices.data();
-  const double dmin2 = std::pow(st.min_distance * double(delta_), 2);
   const double d = double(delta_);
-  const bool wall_pairs = st.time_step_wall_pairs;
-  const bool pair_bound = st.min_distance > 0;
   std::vector<double> limit(static_cast<std::size_t>(n));
   std::vector<std::uint8_t> by_pair(static_cast<std::size_t>(n), 0);
-  double* lim = limit.data();
-  std::uint8_t* bp = by_pair.data();
-  parallel_for(backend::OpenMP{}, n, [=](Index i) {
-    double best = std::numeric_limits<double>::infinity();
-    const double ui = double(u[i].norm());
-    if (ui > 0) best = st.cfl * d / ui;  // (3.86)
-    bp[i] = 0;
-    for (Index k = off[i]; pair_bound && k < off[i + 1]; ++k) {
-      const Index j = idx[k];
-      if (!wall_pairs && j >= n) continue;
-      const Eigen::Matrix<double, Dim, 1> xij = (x[i] - x[j]).template cast<double>();
-      const Eigen::Matrix<double, Dim, 1> uij = (u[i] - u[j]).template cast<double>();
-      const double uu = uij.squaredNorm(), xu = xij.dot(uij), xx = xij.squaredNorm();
-      if (!(uu > 0) || !(xu < 0) || xx <= dmin2) continue;  // separating, or already closer (handled by PBD)
-      const double disc = xu * xu + uu * (dmin2 - xx);        // (3.100)
-      if (disc < 0) continue;                                 // they pass each other farther than Delta_min
-      const double t = (-std::sqrt(disc) - xu) / uu;          // the smaller positive root
-      if (t > 0 && t < best) {
-        best = t;
-        bp[i] = 1;
-      }
-    }
-    lim[i] = best;
-  });
+  parallel_for(B{}, n,
+               PairTimeStepKernel<Dim, Real>{cloud_.position.data(), u, nb, n, st.cfl, d,
+                                             std::pow(st.min_distance * double(delta_), 2), st.min_distance > 0,
+                                             st.time_step_wall_pairs, limit.data(), by_pair.data()});
   double dt = std::numeric_limits<double>::infinity();
   for (Index i = 0; i < n; ++i)
     if (limit[i] < dt) {
@@ -90,7 +66,7 @@ Real FluidSolver<Dim, Real>::choose_time_step(const NeighbourLists& nb, std::str
   if (!std::isfinite(dt) || dt <= 0) dt = 0.1 * d;  // nothing moves and nothing accelerates
   return Real(dt);
 }
-#define GW_INSTANTIATE(D, R) template R FluidSolver<D, R>::choose_time_step(const NeighbourLists&, std::string&) const;
+#define GW_INSTANTIATE(D, R) template R FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::choose_time_step(NeighbourView, std::string&) const;
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

@@ -4,15 +4,18 @@
 
 #include <algorithm>
 
+#include "greenwater/kernels/position_based_dynamics.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "greenwater/solver/position_based_dynamics.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::conserve_volume(Real dt) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::conserve_volume(Real dt) {
   const SolverSettings& st = settings_;
   const Index nf = n_fluid_;
-  const NeighbourLists& nb = state_.operators->neighbours();
+  const NeighbourView nb = state_.operators->neighbours_view();
   std::vector<VecT> fluid(cloud_.position.begin(), cloud_.position.begin() + nf);
   std::vector<VecT> walls(cloud_.position.begin() + nf, cloud_.position.end());
   PbdSettings<Dim, Real> ps;
@@ -26,17 +29,10 @@ void FluidSolver<Dim, Real>::conserve_volume(Real dt) {
   // Two-sided constraint where no free-surface point is within h (> h_P): the bulk of the fluid.
   std::vector<std::uint8_t> two_sided(static_cast<std::size_t>(nf), 0);
   if (st.pbd_two_sided)
-    for (Index i = 0; i < nf; ++i) {
-      bool near_surface = free_surface_[i] != 0;
-      for (Index k = nb.offsets[i]; k < nb.offsets[i + 1] && !near_surface; ++k) {
-        const Index j = nb.indices[k];
-        near_surface = j < nf ? free_surface_[j] != 0 : free_surface_[cloud_.parent[j]] != 0;
-      }
-      two_sided[i] = !near_surface;
-    }
+    parallel_for(B{}, nf, PbdTwoSidedKernel{nb, nf, free_surface_.data(), cloud_.parent.data(), two_sided.data()});
   ps.two_sided = two_sided.data();
   std::vector<VecT> advected(fluid);
-  density_ = pbd_correct<Dim, Real>(fluid, walls, ps);
+  density_ = pbd_correct<Dim, Real, B>(fluid, walls, ps);
   for (Index i = 0; i < nf; ++i) {
     cloud_.position[i] = fluid[i];
     const VecT shift = fluid[i] - advected[i];
@@ -60,7 +56,7 @@ void FluidSolver<Dim, Real>::conserve_volume(Real dt) {
   }
 }
 
-#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R>::conserve_volume(R);
+#define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::conserve_volume(R);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 

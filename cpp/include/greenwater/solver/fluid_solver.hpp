@@ -5,6 +5,10 @@
 // Fluid points persist between steps; boundary points are regenerated every step and appended
 // after them (indices n_fluid .. n_fluid + n_boundary - 1), so one Operators object serves the
 // whole cloud. Each sub-step is timed (phase_times()).
+//
+// The backend is a type, B (OpenMP by default; the CUDA instantiation is compiled by
+// cpp/cuda/fluid_solver_cuda.cu): every phase launches its kernels with parallel_for(B{}, ...),
+// and the pressure operator, the Krylov methods and the AMG run on the same B.
 #pragma once
 
 #include <array>
@@ -15,11 +19,15 @@
 
 #include "greenwater/geometry.hpp"
 #include "greenwater/operators.hpp"
+#include "greenwater/parallel.hpp"
 #include "greenwater/point_cloud.hpp"
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
 namespace gw {
+
+template <class B, int Dim, class Real>
+class BackendOperators;  // greenwater/operators_impl.hpp
 
 /// Wall condition of a solid patch (thesis table 2.1).
 template <int Dim, class Real>
@@ -53,23 +61,23 @@ const char* phase_name(Phase p);
 /// What the phases of one step hand each other (thesis §4.1), rebuilt every step: the operators
 /// on this step's cloud, the viscous term, the pressure equation and its solution's
 /// gradient. Indices run over the whole cloud (fluid points, then boundary points) unless noted.
-template <int Dim, class Real>
+template <int Dim, class Real, class B = backend::OpenMP>
 struct StepState {
   using VecT = Vec<Dim, Real>;
   LaplacianWeighting weighting;
-  std::unique_ptr<Operators<Dim, Real>> operators;
+  std::unique_ptr<BackendOperators<B, Dim, Real>> operators;
   std::vector<VecT> viscous;                     // lap u of (3.36), capped where nearly degenerate
   std::vector<Real> divergence;                  // div u (3.23)
   std::vector<VecT> divergence_gradient;         // grad div u, for curl curl u (2.23) at walls
   PoissonBoundary<Dim, Real> boundary;           // each row's condition
   std::vector<Real> values;                      // each row's source, Dirichlet or Neumann value
   PoissonCoefficients<Dim, Real> coefficients;   // the quasi-compressible reaction term
-  std::unique_ptr<PoissonOperator<Dim, Real>> poisson;
+  std::unique_ptr<PoissonOperator<Dim, Real, B>> poisson;
   std::vector<Real> rhs;
   std::vector<VecT> velocity_start, acceleration_start, position_start;  // fluid points, u_n, a_n, x_n
 };
 
-template <int Dim, class Real>
+template <int Dim, class Real, class B = backend::OpenMP>
 class FluidSolver {
  public:
   using VecT = Vec<Dim, Real>;
@@ -122,8 +130,8 @@ class FluidSolver {
   void sort_points();                                   // point_order.cpp
   void generate_boundary_points();                      // boundary_points.cpp, steps 1-4
   void build_operators();                               // neighbours.cpp, step 5
-  void detect_free_surface(Operators<Dim, Real>& ops);  // free_surface.cpp, steps 6-7
-  Real choose_time_step(const NeighbourLists& nbrs, std::string& limit) const;  // time_step.cpp
+  void detect_free_surface(BackendOperators<B, Dim, Real>& ops);  // free_surface.cpp, steps 6-7
+  Real choose_time_step(NeighbourView nbrs, std::string& limit) const;  // time_step.cpp
   void viscous_term();                                  // viscous_term.cpp, step 8
   void pressure_sources(Real dt);                       // pressure_sources.cpp, step 9
   void pressure_boundary_conditions();                  // pressure_boundary.cpp, step 9
@@ -150,7 +158,7 @@ class FluidSolver {
   VecT gravity_;
   std::vector<Real> density_;  // PBD density of the fluid points after the last step
   std::array<double, static_cast<int>(Phase::count)> phase_times_{};
-  StepState<Dim, Real> state_;
+  StepState<Dim, Real, B> state_;
 };
 
 }  // namespace gw

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "greenwater/parallel.hpp"
 #include "greenwater/types.hpp"
 
 namespace gw {
@@ -43,8 +44,8 @@ template <int Dim, class Real>
 Real pbd_wall_weight(Real spacing, Real radius);
 
 /// Corrects `fluid` positions in place; `walls` are fixed. Returns the density of each fluid
-/// point at the final positions.
-template <int Dim, class Real>
+/// point at the final positions. The iterations run on backend B.
+template <int Dim, class Real, class B = backend::OpenMP>
 std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vector<Vec<Dim, Real>>& walls,
                               const PbdSettings<Dim, Real>& s);
 
