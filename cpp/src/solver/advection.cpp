@@ -1,5 +1,7 @@
 // Step 13 of §4.1: Lagrangian advection, (3.87)-(3.89).
 #include "greenwater/solver/fluid_solver.hpp"
+
+#include "greenwater/kernels/momentum.hpp"
 #include "../instantiation_backend.hpp"
 
 namespace gw {
@@ -13,14 +15,10 @@ void FluidSolver<Dim, Real, B>::advect(Real dt) {
   // about the start of the step, x += [u_n + 1/2 (u_{n+1} - u_n)] dt (the velocity change over
   // the step is the discrete acceleration). Order 3: plus the jerk term 1/6 (a_{n+1} - a_n) dt^2 (3.89).
   state_.position_start.assign(cloud_.position.begin(), cloud_.position.begin() + nf);
-  for (Index i = 0; i < nf; ++i) {
-    const VecT& un = cloud_.velocity[i];
-    VecT dx;
-    if (st.position_order == 1) dx = un * dt;
-    else dx = (state_.velocity_start[i] + Real(0.5) * (un - state_.velocity_start[i])) * dt;
-    if (st.position_order == 3 && history) dx += (cloud_.acceleration[i] - state_.acceleration_start[i]) * (dt * dt / Real(6));
-    cloud_.position[i] += dx;
-  }
+  parallel_for(B{}, nf,
+               AdvectionKernel<Dim, Real>{st.position_order == 1 ? 1 : 2, st.position_order == 3 && history, dt,
+                                          cloud_.velocity.data(), state_.velocity_start.data(), cloud_.acceleration.data(),
+                                          state_.acceleration_start.data(), cloud_.position.data()});
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::advect(R);

@@ -40,21 +40,13 @@ void FluidSolver<Dim, Real, B>::momentum(Real dt) {
   state_.acceleration_start.assign(cloud_.acceleration.begin(), cloud_.acceleration.begin() + nf);
   const bool history = steps_ > 0;
   const double rt = history && dt_previous_ > 0 ? double(dt) / dt_previous_ : 1.0;
-  for (Index i = 0; i < nf; ++i) {
-    const VecT a = -grad_p[i] / rho + nu * state_.viscous[i] + gravity_;  // (3.77)
-    VecT un;
-    if (!history || st.velocity_scheme == VelocityScheme::bdf1) {
-      un = state_.velocity_start[i] + dt * a;
-    } else if (st.velocity_scheme == VelocityScheme::bdf2) {
-      const Real c0 = Real((1 + rt) / (1 + 2 * rt)), c1 = Real(1 + rt), c2 = Real(rt * rt / (1 + rt));
-      un = c0 * (dt * a + c1 * state_.velocity_start[i] - c2 * velocity_previous_[i]);
-    } else {
-      un = state_.velocity_start[i] + dt * (Real(1.5) * a - Real(0.5) * state_.acceleration_start[i]);
-    }
-    cloud_.acceleration_previous[i] = state_.acceleration_start[i];
-    cloud_.acceleration[i] = a;
-    cloud_.velocity[i] = un;
-  }
+  const VelocityScheme scheme = history ? st.velocity_scheme : VelocityScheme::bdf1;
+  const Real c0 = Real((1 + rt) / (1 + 2 * rt)), c1 = Real(1 + rt), c2 = Real(rt * rt / (1 + rt));
+  parallel_for(B{}, nf,
+               VelocityUpdateKernel<Dim, Real>{scheme, dt, rho, nu, c0, c1, c2, gravity_, grad_p.data(), state_.viscous.data(),
+                                               state_.velocity_start.data(), velocity_previous_.data(),
+                                               state_.acceleration_start.data(), cloud_.acceleration_previous.data(),
+                                               cloud_.acceleration.data(), cloud_.velocity.data()});
   velocity_previous_ = state_.velocity_start;
 }
 

@@ -1,12 +1,13 @@
 // The momentum equation's per-point kernels (thesis §3.7): the pressure force kept only along
-// the directions the gradient stencil resolves. Launched by cpp/src/solver/momentum.cpp, which
-// explains the choice (docs/decisions/009-gradient-resolution.md).
+// the directions the gradient stencil resolves, and the velocity update of table 3.1. Launched by
+// cpp/src/solver/momentum.cpp, which explains the choices (docs/decisions/009-gradient-resolution.md).
 #pragma once
 
 #include <cstdint>
 
 #include <Eigen/Eigenvalues>
 
+#include "greenwater/solver/solver_settings.hpp"
 #include "greenwater/types.hpp"
 
 namespace gw {
@@ -32,6 +33,65 @@ struct GradientResolutionKernel {
     for (int k = 0; k < Dim; ++k)
       if (mu(k) * resolution > mu(0)) g -= es.eigenvectors().col(k).dot(g) * es.eigenvectors().col(k);
     gradient[i] = g;
+  }
+};
+
+/// a = -grad p / rho + nu lap u + g (3.77), integrated over the step (table 3.1): BDF1
+/// u = u_n + dt a; BDF2 with a variable step u = c0 (dt a + c1 u_n - c2 u_{n-1}); BDFA
+/// u = u_n + dt (3/2 a - 1/2 a_n). Stores a, and a_n as the previous acceleration.
+template <int Dim, class Real>
+struct VelocityUpdateKernel {
+  using VecT = Vec<Dim, Real>;
+  VelocityScheme scheme;  // bdf1 on the first step (no history)
+  Real dt, density, viscosity;
+  Real c0, c1, c2;        // BDF2: (1 + r) / (1 + 2 r), 1 + r, r^2 / (1 + r), r = dt / dt_{n-1}
+  VecT gravity;
+  const VecT* pressure_gradient;
+  const VecT* viscous;    // lap u
+  const VecT* velocity_start;
+  const VecT* velocity_previous;
+  const VecT* acceleration_start;
+  VecT* acceleration_previous;
+  VecT* acceleration;
+  VecT* velocity;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    const VecT a = -pressure_gradient[i] / density + viscosity * viscous[i] + gravity;  // (3.77)
+    VecT un;
+    if (scheme == VelocityScheme::bdf1) {
+      un = velocity_start[i] + dt * a;
+    } else if (scheme == VelocityScheme::bdf2) {
+      un = c0 * (dt * a + c1 * velocity_start[i] - c2 * velocity_previous[i]);
+    } else {
+      un = velocity_start[i] + dt * (Real(1.5) * a - Real(0.5) * acceleration_start[i]);
+    }
+    acceleration_previous[i] = acceleration_start[i];
+    acceleration[i] = a;
+    velocity[i] = un;
+  }
+};
+
+/// Lagrangian advection: order 1 x += u_{n+1} dt (3.87); order 2 (3.88) as the Taylor series about
+/// the step start, x += [u_n + 1/2 (u_{n+1} - u_n)] dt; order 3 plus 1/6 (a_{n+1} - a_n) dt^2 (3.89).
+template <int Dim, class Real>
+struct AdvectionKernel {
+  using VecT = Vec<Dim, Real>;
+  int order;   // 1 or 2 (3 is 2 with the jerk term)
+  bool jerk;   // order 3 with a last acceleration
+  Real dt;
+  const VecT* velocity;
+  const VecT* velocity_start;
+  const VecT* acceleration;
+  const VecT* acceleration_start;
+  VecT* position;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    const VecT& un = velocity[i];
+    VecT dx;
+    if (order == 1) dx = un * dt;
+    else dx = (velocity_start[i] + Real(0.5) * (un - velocity_start[i])) * dt;
+    if (jerk) dx += (acceleration[i] - acceleration_start[i]) * (dt * dt / Real(6));
+    position[i] += dx;
   }
 };
 
