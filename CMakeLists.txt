@@ -78,13 +78,15 @@ endif()
 
 # ---- the CUDA backend (optional): the same kernels, compiled by nvcc into the same library ----
 if(GREENWATER_WITH_CUDA)
-  target_sources(greenwater_core PRIVATE cpp/cuda/operators_cuda.cu)
+  # operators_cuda.cu: the operators on CUDA; fluid_solver_cuda.cu: the flow solver's whole step
+  # instantiated for backend::Cuda (compiled, not yet run: docs/decisions/015-cuda-step-instantiation.md)
+  target_sources(greenwater_core PRIVATE cpp/cuda/operators_cuda.cu cpp/cuda/fluid_solver_cuda.cu)
   set_target_properties(greenwater_core PROPERTIES
     CUDA_ARCHITECTURES "${GREENWATER_CUDA_ARCHITECTURES}" CUDA_STANDARD 17 CUDA_STANDARD_REQUIRED ON)
   target_include_directories(greenwater_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/cuda)
   target_compile_definitions(greenwater_core PUBLIC GREENWATER_HAVE_CUDA)
   target_compile_options(greenwater_core PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -diag-suppress=20012,20014,20015 -Xcompiler=-fopenmp>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr --extended-lambda -diag-suppress=20012,20014,20015 -Xcompiler=-fopenmp>)
   target_link_libraries(greenwater_core PUBLIC CUDA::cudart_static)
 endif()
 
