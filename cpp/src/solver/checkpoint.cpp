@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "greenwater/solver/fluid_solver.hpp"
+#include "../instantiation_backend.hpp"
 
 namespace gw {
 
@@ -118,8 +119,8 @@ void records(A& a, Cloud& c, Solver& s) {
 
 }  // namespace
 
-template <int Dim, class Real>
-std::string FluidSolver<Dim, Real>::save_state() const {
+template <int Dim, class Real, class B>
+std::string FluidSolver<Dim, Real, B>::save_state() const {
   StateWriter w;
   w.out.append(magic, sizeof(magic));
   w.raw(std::int32_t(Dim));
@@ -140,8 +141,8 @@ std::string FluidSolver<Dim, Real>::save_state() const {
   return std::move(w.out);
 }
 
-template <int Dim, class Real>
-void FluidSolver<Dim, Real>::load_state(const std::string& bytes) {
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
   StateReader r(bytes);
   if (bytes.size() < sizeof(magic) || std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
     throw StateReader::error("not a greenwater solver state (or another format version)");
@@ -193,9 +194,9 @@ void FluidSolver<Dim, Real>::load_state(const std::string& bytes) {
   phase_times_ = phase_times;
 }
 
-#define GW_INSTANTIATE(D, R)                                      \
-  template std::string FluidSolver<D, R>::save_state() const;     \
-  template void FluidSolver<D, R>::load_state(const std::string&);
+#define GW_INSTANTIATE(D, R)                                                          \
+  template std::string FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::save_state() const; \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::load_state(const std::string&);
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE
 
