@@ -105,19 +105,26 @@ if(GREENWATER_BUILD_TESTS)
 endif()
 
 # ---- install and export (for find_package(greenwater) from other C++ codes) ---------------------
-if(NOT SKBUILD)
-  include(CMakePackageConfigHelpers)
-  install(TARGETS greenwater_core EXPORT greenwaterTargets
-    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY cpp/include/greenwater DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(EXPORT greenwaterTargets NAMESPACE greenwater:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
-  set(GREENWATER_CONFIG_WITH_CUDA ${GREENWATER_WITH_CUDA})
-  set(GREENWATER_CONFIG_WITH_EMBREE ${GREENWATER_WITH_EMBREE})
-  set(GREENWATER_CONFIG_EMBREE_VERSION ${GREENWATER_EMBREE_VERSION})
-  configure_package_config_file(cmake/greenwaterConfig.cmake.in
-    ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
-  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfigVersion.cmake
-    COMPATIBILITY SameMinorVersion)
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfigVersion.cmake
-    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
+# The component greenwater_cpp. Inside `pip install .` (SKBUILD) it is left out of the wheel
+# (EXCLUDE_FROM_ALL); `cmake --install <build dir> --component greenwater_cpp --prefix <dir>`
+# installs it from the same build (scripts/test.sh does, for the find_package consumer test).
+set(_gw_cpp_install COMPONENT greenwater_cpp)
+if(SKBUILD)
+  list(APPEND _gw_cpp_install EXCLUDE_FROM_ALL)
 endif()
+include(CMakePackageConfigHelpers)
+install(TARGETS greenwater_core EXPORT greenwaterTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} ${_gw_cpp_install}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ${_gw_cpp_install})
+install(DIRECTORY cpp/include/greenwater DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${_gw_cpp_install})
+install(EXPORT greenwaterTargets NAMESPACE greenwater:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater
+  ${_gw_cpp_install})
+set(GREENWATER_CONFIG_WITH_CUDA ${GREENWATER_WITH_CUDA})
+set(GREENWATER_CONFIG_WITH_EMBREE ${GREENWATER_WITH_EMBREE})
+set(GREENWATER_CONFIG_EMBREE_VERSION ${GREENWATER_EMBREE_VERSION})
+configure_package_config_file(cmake/greenwaterConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/greenwaterConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/greenwater ${_gw_cpp_install})

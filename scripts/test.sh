@@ -7,17 +7,21 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
 
 bash scripts/setup_system.sh
-python3 -m pip install --quiet ".[test]"
 
-# C++ library and tests. The CUDA kernels are compiled by the pip build above (when nvcc is
-# present); this build tests the host library, so it skips them to save time.
-cmake -S . -B build/cpp -G Ninja -DCMAKE_BUILD_TYPE=Release -DGREENWATER_BUILD_TESTS=ON \
-  -DGREENWATER_ENABLE_CUDA=OFF -DCMAKE_INSTALL_PREFIX="$PWD/build/install" >/dev/null
-cmake --build build/cpp -j "$jobs"
-(cd build/cpp && ctest --output-on-failure -j "$jobs")
+# One build for everything: `pip install .` builds the library once (with the CUDA kernels when
+# nvcc is present), the Python extension and, in the same CMake tree, the C++ tests. The tree is
+# kept (build/test-<python>), so a second run only recompiles what changed; the wheel is the one a
+# plain `pip install .` makes (the C++ tests are not installed into it).
+build="build/test-$(python3 -c 'import sys; print(sys.implementation.cache_tag)')"
+CMAKE_BUILD_PARALLEL_LEVEL="$jobs" python3 -m pip install --quiet \
+  -C build-dir="$build" -C cmake.define.GREENWATER_BUILD_TESTS=ON ".[test]"
 
-# Another C++ code using the installed library.
-cmake --install build/cpp >/dev/null
+# C++ tests, on the library the Python package was built from.
+ctest --test-dir "$build" --output-on-failure -j "$jobs"
+
+# Another C++ code using the installed library: the same build's C++ headers, library and CMake
+# package (a component of their own, left out of the wheel).
+cmake --install "$build" --component greenwater_cpp --prefix "$PWD/build/install" >/dev/null
 cmake -S tests/cpp/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH="$PWD/build/install" >/dev/null
 cmake --build build/consumer >/dev/null
 ./build/consumer/greenwater_consumer
