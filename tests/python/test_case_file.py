@@ -313,7 +313,9 @@ def test_sound_speed_reaches_the_solver():
     assert auto_sound_speed(pts, [0.0, -9.81]) == pytest.approx(6 * math.sqrt(9.81 * 0.25))
     assert auto_sound_speed(pts, [-9.81, 0.0]) == pytest.approx(6 * math.sqrt(9.81 * 0.3))
     assert auto_sound_speed(pts, [0.0, 0.0]) == 0.0
-    sim = gw.Simulation(case_2d(), name="auto")
+    # the whole 1 m tank flooded at 50 mm (400 points; the height, and so c_S, does not depend on
+    # the spacing): the 10 mm of case_2d() give 10 000 points and take most of this test's time
+    sim = gw.Simulation(case_2d(resolution={"spacing": 0.05}), name="auto")
     z = np.asarray(sim.positions)[:, 1]
     assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())))
     assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed

@@ -28,7 +28,9 @@ def test_help_reaches_the_benchmark():
 
 
 def test_quick_laplacian_study_writes_its_charts(tmp_path):
-    r = run("study", "laplacians", "--quick", "--output", str(tmp_path))
+    # --repeats 1: the cost study's timings are medians of 7 runs by default; one is enough to
+    # write the same summary and charts (no timing is checked)
+    r = run("study", "laplacians", "--quick", "--repeats", "1", "--output", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "summary.json").exists()
     assert len(list(tmp_path.glob("*.png"))) >= 3
