@@ -62,7 +62,9 @@ def non_positive_numbers(tree, path="") -> list[tuple[str, float]]:
 
 def test_benchmark_writes_every_figure(tmp_path, capsys):
     out = tmp_path / "b.json"
-    assert bench.main(["--sizes", "20000", "--repeats", "1", "--json", str(out)]) == 0
+    # 5000 points (71^2, 17^3): every figure of the report is there at any size, and a few
+    # milliseconds per operation stay well above the timer's resolution
+    assert bench.main(["--sizes", "5000", "--repeats", "1", "--json", str(out)]) == 0
     report = json.loads(out.read_text())
     assert {"machine", "settings", "stream_triad", "traffic_model", "results"} <= report.keys()
     assert {"cpu", "logical_cpus", "numpy", "scipy", "greenwater"} <= report["machine"].keys()
