@@ -310,13 +310,17 @@ def test_sound_speed_reaches_the_solver():
     raw = case_2d()
     part(raw, "divergence_damping").update(sound_speed=12.5)
     assert solver_settings(validate_case(raw)).sound_speed == 12.5
-    assert gw.Simulation(raw, name="given").sound_speed == 12.5
+    assert gw.Simulation(dict(raw, resolution={"spacing": 0.05}), name="given").sound_speed == 12.5
+    # the whole 1 m tank flooded at 50 mm (400 points; the height, and so c_S, does not depend on
+    # the spacing): the 10 mm of case_2d() give 10 000 points and take most of this test's time
+    coarse = case_2d(resolution={"spacing": 0.05})
+    coarse["patches"]["tank"]["points"] = [[0, 0], [1, 0], [1, 0.5], [0, 0.5], [0, 0]]  # extents differ per axis
     for gravity, axis in (([0.0, -9.81], 1), ([-9.81, 0.0], 0)):
-        sim = gw.Simulation(case_2d(), name="auto", gravity=gravity)
+        sim = gw.Simulation(coarse, name="auto", gravity=gravity)
         z = np.asarray(sim.positions, float)[:, axis]
         assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-12)
-    assert gw.Simulation(case_2d(), name="still", gravity=[0.0, 0.0]).sound_speed == 0.0
-    sim = gw.Simulation(case_2d(), name="auto")
+    assert gw.Simulation(coarse, name="still", gravity=[0.0, 0.0]).sound_speed == 0.0
+    sim = gw.Simulation(coarse, name="auto")
     assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed
     sim.step()
     assert 0 <= sim.summary(1.0, 1)["max_speed_over_sound_speed"] < 0.1  # released from rest
