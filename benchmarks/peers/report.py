@@ -1,7 +1,10 @@
 """Writes DIR/report.md from DIR/runs.jsonl: one table row per run (the last record of each
 solver / variant / case / resolution), every recorded scalar field and the accuracy measures, a
-chart of the surge front x_front/a against T for every dam-break run (front.png) and, when there
-are Lobovsky runs, their sensor pressures (lobovsky_sensors.png).
+chart of the surge front x_front/a against T for every dam-break run (front.png), the error
+against the cost of every dam-break run (pareto.png: front RMS off the converged interFoam front
+against wall seconds per simulated second, one series per solver and variant, log axes), the
+cost against the resolution with each series' fitted exponent (cost.png) and, when there are
+Lobovsky runs, their sensor pressures (lobovsky_sensors.png).
 
     python benchmarks/peers/report.py DIR
 """
@@ -112,6 +115,83 @@ def chart_front(recs: list, out: Path) -> Path | None:
     return path
 
 
+def _series(recs: list) -> dict:
+    """Dam-break runs that ended ok with a measured cost and error, grouped by solver and variant."""
+    groups = {}
+    for r in recs:
+        m = r.get("measures") or {}
+        if (r.get("case") != "dam_break" or r.get("status") != "ok" or not r.get("wall_s_per_sim_s")
+                or m.get("converged_front_rms") is None or not r.get("particles")):
+            continue
+        name = r["label"] + ("" if r.get("variant") == "default" else f" [{r['variant']}]")
+        groups.setdefault(name, []).append(r)
+    return {k: sorted(v, key=lambda r: r["particles"]) for k, v in groups.items()}
+
+
+def cost_exponent(particles, cost) -> float | None:
+    """Least-squares slope of log(cost) against log(particles); None with fewer than two sizes."""
+    import numpy as np
+
+    n = np.log(np.asarray(particles, float))
+    if len(set(n.tolist())) < 2:
+        return None
+    return float(np.polyfit(n, np.log(np.asarray(cost, float)), 1)[0])
+
+
+def chart_pareto(recs: list, out: Path) -> Path | None:
+    groups = _series(recs)
+    if not groups:
+        return None
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.5, 5.5))
+    ax = fig.subplots()
+    for name, runs in sorted(groups.items()):
+        x = [r["wall_s_per_sim_s"] for r in runs]
+        y = [r["measures"]["converged_front_rms"] for r in runs]
+        ax.loglog(x, y, "o-", label=name)
+        for r, xi, yi in zip(runs, x, y):
+            ax.annotate(r["resolution"], (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    ax.set_xlabel("wall seconds per simulated second (same machine, same harness run)")
+    ax.set_ylabel("front x/a: RMS off the converged interFoam 320² front, T = 0.4-2.8")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    ax.set_title("Dam break 2D: error against cost (lower left is better)")
+    path = out / "pareto.png"
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    return path
+
+
+def chart_cost(recs: list, out: Path) -> tuple[Path | None, dict]:
+    groups = _series(recs)
+    if not groups:
+        return None, {}
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(11, 4.5))
+    left, right = fig.subplots(1, 2)
+    exponents = {}
+    for name, runs in sorted(groups.items()):
+        n = [r["particles"] for r in runs]
+        w = [r["wall_s_per_sim_s"] for r in runs]
+        p = exponents[name] = cost_exponent(n, w)
+        left.loglog(n, w, "o-", label=name + ("" if p is None else f" (N^{p:.2f})"))
+        right.semilogx(n, [r["point_steps_per_s"] for r in runs], "o-", label=name)
+    left.set_xlabel("particles (cells)")
+    left.set_ylabel("wall seconds per simulated second")
+    left.set_title("Cost against resolution, fitted exponent")
+    right.set_xlabel("particles (cells)")
+    right.set_ylabel("point-steps per second")
+    right.set_title("Throughput")
+    right.set_ylim(bottom=0)
+    for ax in (left, right):
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=8)
+    path = out / "cost.png"
+    fig.savefig(path, dpi=150, bbox_inches="tight")
+    return path, exponents
+
+
 def chart_lobovsky(recs: list, out: Path) -> Path | None:
     runs = [r for r in recs if r.get("case") == "lobovsky" and (r.get("series") or {}).get("t")]
     if not runs:
@@ -168,6 +248,14 @@ def write_report(out) -> Path:
             p = chart_front(recs, out)
             if p:
                 lines += [f"![surge front]({p.name})", ""]
+            p = chart_pareto(recs, out)
+            if p:
+                lines += [f"![error against cost]({p.name})", ""]
+            p, exponents = chart_cost(recs, out)
+            if p:
+                fitted = ", ".join(f"{k} N^{v:.2f}" for k, v in sorted(exponents.items()) if v is not None)
+                lines += [f"![cost against resolution]({p.name})", "",
+                          "Cost exponents (wall-s per simulated s against particles): " + (fitted or "need two sizes"), ""]
         else:
             p = chart_lobovsky(recs, out)
             if p:
