@@ -395,6 +395,8 @@ def _series(case: str, c: dict, rows: list) -> dict:
         a, scale = c["a"], c["time_scale"]
         return {"T": [r["t"] * scale for r in rows], "t": [r["t"] for r in rows],
                 "x_front_over_a": [r.get("x_front", math.nan) / a for r in rows],
+                "x_front_bulk_over_a": [(r.get("x_front_bulk") if r.get("x_front_bulk") is not None else math.nan) / a
+                                        for r in rows],
                 "height_over_a": [r.get("height", math.nan) / a for r in rows]}
     t, p1, p2 = [], [], []
     for r in rows:
@@ -520,6 +522,13 @@ def measures(record: dict) -> None:
 
                 m["converged_front_rms"] = validation_cases.converged_error(T, Z, "interFoam", "front")
                 m["converged_height_rms"] = validation_cases.converged_error(T, Hh, "interFoam", "height")
+                Zb = np.asarray(s.get("x_front_bulk_over_a") or [], float)
+                if len(Zb) == len(ok):
+                    Zb = Zb[ok]
+                    fin = np.isfinite(Zb)
+                    if fin.sum() > 1:
+                        m["converged_front_bulk_rms"] = validation_cases.converged_error(T[fin], Zb[fin], "interFoam",
+                                                                                         "front")
         else:
             t = np.asarray(s.get("t") or [], float)
             if len(t) > 1 and t[-1] > LOBOVSKY_WINDOW[0]:

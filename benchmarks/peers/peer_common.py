@@ -13,7 +13,9 @@ so that a run cut off by the timeout or a crash keeps what it measured:
 
 Measures (the same code for every SPH solver, and for greenwater's points):
 
-* surge front x_front = the largest x of any fluid particle;
+* surge front x_front = the largest x of any fluid particle; x_front_bulk = the front of the
+  fluid that fills the bottom layer (``bulk_front``: the last bin along the floor at least half
+  full, as interFoam's cells), which spray and films thinner than a particle do not move;
 * residual height h = the largest y of the fluid particles with x < 0.05 a, or, when no particle
   is that close to the back wall, of those within 0.05 a of the smallest x (flagged);
 * sensor pressure (SPH solvers) = a Shepard (kernel-weighted) average of the fluid particles'
@@ -150,6 +152,24 @@ class Recorder:
             near = x[:, 0] < x[:, 0].min() + strip
         return front, float(x[near, 1].max())
 
+    def bulk_front(self, x: np.ndarray) -> float:
+        """The front of the fluid that fills the bottom layer: the right edge of the last bin,
+        2 spacings wide and 2 high along the floor, whose particles fill at least half of it
+        (count x spacing^2 >= 1/2 of the bin), as interFoam's front is the last bottom cell with
+        a fluid fraction above 1/2. Isolated particles ahead of the bulk (spray, a film thinner
+        than a particle) do not move it; ``front_and_height``'s front counts them."""
+        x = x[np.isfinite(x).all(axis=1)]
+        d = self.spacing
+        bottom = x[x[:, 1] < 2 * d, 0]
+        if len(bottom) == 0:
+            return math.nan
+        bins = np.floor(bottom / (2 * d)).astype(np.int64)
+        counts = np.bincount(bins - bins.min())
+        full = np.flatnonzero(counts * d * d >= 0.5 * 4 * d * d)
+        if len(full) == 0:
+            return math.nan
+        return float((full[-1] + bins.min() + 1) * 2 * d)
+
     def sensor_pressures(self, x: np.ndarray, p: np.ndarray) -> list:
         """Shepard average of p over the fluid particles within `support` of each sensor."""
         out = []
@@ -180,6 +200,7 @@ class Recorder:
         if self.case == "dam_break":
             front, height = self.front_and_height(x)
             row["x_front"] = front
+            row["x_front_bulk"] = self.bulk_front(x)
             row["height"] = height
         elif pressures is not None:
             row["pressures"] = [float(v) for v in pressures]

@@ -27,7 +27,7 @@ COLUMNS = [
 ]
 MEASURES = {
     "dam_break": ["x_front_T1", "x_front_T2", "x_front_T3", "x_front_final", "height_T1", "height_T2",
-                  "height_final", "converged_front_rms", "converged_height_rms", "martin_moyce_rms",
+                  "height_final", "converged_front_rms", "converged_front_bulk_rms", "converged_height_rms", "martin_moyce_rms",
                   "max_sample_gap_T"],
     "lobovsky": ["sensor1_peak_Pa", "sensor1_t_peak_s", "sensor1_impulse_Pa_s", "sensor2_peak_Pa",
                  "sensor2_t_peak_s", "sensor2_impulse_Pa_s", "sensor2_inside_band_fraction"],
@@ -149,11 +149,17 @@ def chart_pareto(recs: list, out: Path) -> Path | None:
     for name, runs in sorted(groups.items()):
         x = [r["wall_s_per_sim_s"] for r in runs]
         y = [r["measures"]["converged_front_rms"] for r in runs]
-        ax.loglog(x, y, "o-", label=name)
+        line, = ax.loglog(x, y, "o-", label=name + " (foremost particle)")
         for r, xi, yi in zip(runs, x, y):
             ax.annotate(r["resolution"], (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
+        bulk = [(xi, r["measures"].get("converged_front_bulk_rms")) for r, xi in zip(runs, x)]
+        bulk = [(xi, yi) for xi, yi in bulk if yi is not None]
+        if bulk:
+            ax.loglog(*zip(*bulk), "s--", color=line.get_color(), mfc="none", label=name + " (bulk front)")
     ax.set_xlabel("wall seconds per simulated second (same machine, same harness run)")
     ax.set_ylabel("front x/a: RMS off the converged interFoam 320² front, T = 0.4-2.8")
+    ax.text(0.01, 0.01, "bulk front: the last bottom bin at least half full (as interFoam's cells); "
+            "foremost particle: spray included", transform=ax.transAxes, fontsize=6, va="bottom")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     ax.set_title("Dam break 2D: error against cost (lower left is better)")
