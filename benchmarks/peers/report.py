@@ -156,10 +156,10 @@ def chart_pareto(recs: list, out: Path) -> Path | None:
         bulk = [(xi, yi) for xi, yi in bulk if yi is not None]
         if bulk:
             ax.loglog(*zip(*bulk), "s--", color=line.get_color(), mfc="none", label=name + " (bulk front)")
-    ax.set_xlabel("wall seconds per simulated second (same machine, same harness run)")
+    ax.set_xlabel("wall seconds per simulated second (same machine, same harness run)\n"
+                  "foremost particle: spray included; bulk front: the last bottom bin at least half full, "
+                  "as interFoam's cells", fontsize=8)
     ax.set_ylabel("front x/a: RMS off the converged interFoam 320² front, T = 0.4-2.8")
-    ax.text(0.01, 0.01, "bulk front: the last bottom bin at least half full (as interFoam's cells); "
-            "foremost particle: spray included", transform=ax.transAxes, fontsize=6, va="bottom")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     ax.set_title("Dam break 2D: error against cost (lower left is better)")
