@@ -99,7 +99,8 @@ def child_env(env: str | None) -> dict:
     e = dict(os.environ)
     e["OMP_NUM_THREADS"] = THREADS
     e["PYTHONUNBUFFERED"] = "1"
-    e.pop("PYTHONPATH", None)
+    if env is not None:  # a peer's own environment: nothing of ours on its path
+        e.pop("PYTHONPATH", None)
     if env == "splishsplash":
         lib = gldispatch()
         if lib:
