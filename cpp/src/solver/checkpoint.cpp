@@ -102,48 +102,16 @@ class StateReader {
   std::size_t pos = 0;
 };
 
-/// The records, in order, for both directions (A is StateWriter or StateReader).
-template <class A, class Cloud, class Solver>
-void records(A& a, Cloud& c, Solver& s) {
-  a.vector("position", c.position);
-  a.vector("velocity", c.velocity);
-  a.vector("acceleration", c.acceleration);
-  a.vector("acceleration_previous", c.acceleration_previous);
-  a.vector("pressure", c.pressure);
-  a.vector("kind", c.kind);
-  a.vector("patch", c.patch);
-  a.vector("normal", c.normal);
-  a.vector("parent", c.parent);
-  s(a);
-}
-
-}  // namespace
-
-template <int Dim, class Real, class B>
-std::string FluidSolver<Dim, Real, B>::save_state() const {
-  StateWriter w;
+/// The header: the magic, Dim and sizeof(Real).
+template <int Dim, class Real>
+void write_header(StateWriter& w) {
   w.out.append(magic, sizeof(magic));
   w.raw(std::int32_t(Dim));
   w.raw(std::int32_t(sizeof(Real)));
-  auto members = [this](StateWriter& a) {
-    a.scalar("fluid_size", n_fluid_);
-    a.vector("velocity_previous", velocity_previous_);
-    a.vector("free_surface", free_surface_);
-    a.vector("free_surface_normal", free_surface_normal_);
-    a.vector("density", density_);
-    a.scalar("time", time_);
-    a.scalar("dt_previous", dt_previous_);
-    a.scalar("steps", steps_);
-    a.scalar("removed_total", removed_total_);
-    a.scalar("phase_times", phase_times_);
-  };
-  records(w, cloud_, members);
-  return std::move(w.out);
 }
 
-template <int Dim, class Real, class B>
-void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
-  StateReader r(bytes);
+template <int Dim, class Real>
+void read_header(const std::string& bytes, StateReader& r) {
   if (bytes.size() < sizeof(magic) || std::memcmp(bytes.data(), magic, sizeof(magic)) != 0)
     throw StateReader::error("not a greenwater solver state (or another format version)");
   for (std::size_t k = 0; k < sizeof(magic); ++k) r.raw<char>();
@@ -152,46 +120,64 @@ void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
     throw StateReader::error("written by a " + std::to_string(dim) + "D solver in " + (real == 4 ? "single" : "double") +
                              " precision; this one is " + std::to_string(Dim) + "D in " +
                              (sizeof(Real) == 4 ? "single" : "double") + " precision");
-  // read into a copy, so that a failed load leaves this solver as it was
-  PointCloud<Dim, Real> cloud;
-  Index n_fluid = 0, steps = 0, removed = 0;
-  std::vector<VecT> velocity_previous, free_surface_normal;
-  std::vector<std::uint8_t> free_surface;
-  std::vector<Real> density;
-  double time = 0, dt_previous = 0;
-  std::array<double, static_cast<int>(Phase::count)> phase_times{};
-  auto members = [&](StateReader& a) {
-    a.scalar("fluid_size", n_fluid);
-    a.vector("velocity_previous", velocity_previous);
-    a.vector("free_surface", free_surface);
-    a.vector("free_surface_normal", free_surface_normal);
-    a.vector("density", density);
-    a.scalar("time", time);
-    a.scalar("dt_previous", dt_previous);
-    a.scalar("steps", steps);
-    a.scalar("removed_total", removed);
-    a.scalar("phase_times", phase_times);
-  };
-  records(r, cloud, members);
-  r.finish();
-  const std::size_t n = cloud.position.size(), nf = static_cast<std::size_t>(n_fluid);
-  for (std::size_t m : {cloud.velocity.size(), cloud.acceleration.size(), cloud.acceleration_previous.size(),
-                        cloud.pressure.size(), cloud.kind.size(), cloud.patch.size(), cloud.normal.size(),
-                        cloud.parent.size()})
-    if (m != n) throw StateReader::error("the point arrays differ in length");
-  if (n_fluid < 0 || nf > n || velocity_previous.size() != nf || density.size() != nf)
-    throw StateReader::error("the fluid arrays do not match the fluid size");
-  cloud_ = std::move(cloud);
-  n_fluid_ = n_fluid;
-  velocity_previous_ = std::move(velocity_previous);
-  free_surface_ = std::move(free_surface);
-  free_surface_normal_ = std::move(free_surface_normal);
-  density_ = std::move(density);
-  time_ = time;
-  dt_previous_ = dt_previous;
-  steps_ = steps;
-  removed_total_ = removed;
-  phase_times_ = phase_times;
+}
+
+}  // namespace
+
+/// Every record, in order, for both directions (Archive: StateWriter or StateReader).
+template <int Dim, class Real, class B>
+template <class Archive>
+void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
+  a.vector("position", cloud_.position);
+  a.vector("velocity", cloud_.velocity);
+  a.vector("acceleration", cloud_.acceleration);
+  a.vector("acceleration_previous", cloud_.acceleration_previous);
+  a.vector("pressure", cloud_.pressure);
+  a.vector("kind", cloud_.kind);
+  a.vector("patch", cloud_.patch);
+  a.vector("normal", cloud_.normal);
+  a.vector("parent", cloud_.parent);
+  a.scalar("fluid_size", n_fluid_);
+  a.vector("velocity_previous", velocity_previous_);
+  a.vector("free_surface", free_surface_);
+  a.vector("free_surface_normal", free_surface_normal_);
+  a.vector("density", density_);
+  a.scalar("time", time_);
+  a.scalar("dt_previous", dt_previous_);
+  a.scalar("steps", steps_);
+  a.scalar("removed_total", removed_total_);
+  a.scalar("phase_times", phase_times_);
+}
+
+template <int Dim, class Real, class B>
+std::string FluidSolver<Dim, Real, B>::save_state() const {
+  StateWriter w;
+  write_header<Dim, Real>(w);
+  const_cast<FluidSolver*>(this)->state_records(w);  // the writer only reads the members
+  return std::move(w.out);
+}
+
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
+  const std::string previous = save_state();  // a failed load puts this back
+  try {
+    StateReader r(bytes);
+    read_header<Dim, Real>(bytes, r);
+    state_records(r);
+    r.finish();
+    const auto& c = cloud_;
+    const std::size_t n = c.position.size(), nf = static_cast<std::size_t>(n_fluid_);
+    for (std::size_t m : {c.velocity.size(), c.acceleration.size(), c.acceleration_previous.size(), c.pressure.size(),
+                          c.kind.size(), c.patch.size(), c.normal.size(), c.parent.size()})
+      if (m != n) throw StateReader::error("the point arrays differ in length");
+    if (n_fluid_ < 0 || nf > n || velocity_previous_.size() != nf || density_.size() != nf)
+      throw StateReader::error("the fluid arrays do not match the fluid size");
+  } catch (...) {
+    StateReader r(previous);
+    read_header<Dim, Real>(previous, r);
+    state_records(r);
+    throw;
+  }
 }
 
 #define GW_INSTANTIATE(D, R)                                                          \

@@ -149,6 +149,8 @@ class FluidSolver {
   void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp
   Index remove_outside();                               // cleanup.cpp, step 15
   void finish_step(Real dt, StepReport& rep);           // fluid_solver.cpp
+  template <class Archive>
+  void state_records(Archive& a);                       // checkpoint.cpp: what save/load_state store
 
   SolverSettings settings_;
   std::vector<Patch<Dim, Real>> patches_;
