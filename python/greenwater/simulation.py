@@ -42,8 +42,8 @@ def _check_lattice(lo, hi, spacing, dtype):
     large for the precision, or more cells than MAX_LATTICE_CELLS."""
     lo, hi = np.asarray(lo, float), np.asarray(hi, float)
     extent = hi - lo
-    big = float(np.finfo(dtype).max) ** 0.5
-    if not (np.all(np.isfinite(extent)) and np.all(np.abs(np.concatenate([lo, hi])) < big)):
+    reach = float(np.max(np.abs(np.concatenate([lo, hi]))))  # the largest coordinate
+    if not (np.all(np.isfinite(extent)) and reach < float(np.finfo(dtype).max) ** 0.5):
         raise CaseError([f"patches: the patches span {lo.tolist()} - {hi.tolist()} m, too large to compute with; "
                          "check the patch coordinates (and translate/scale)"])
     with np.errstate(over="ignore"):
@@ -53,9 +53,9 @@ def _check_lattice(lo, hi, spacing, dtype):
                          f"{spacing:g} m would need {cells:.3g} lattice cells (at most {MAX_LATTICE_CELLS:.0e}); "
                          "increase resolution.spacing or check the patch coordinates"])
     # the lattice must resolve the spacing at these coordinates in this precision
-    if float(np.max(np.abs(np.concatenate([lo, hi])))) * float(np.finfo(dtype).eps) * 16 > spacing:
+    if reach * float(np.finfo(dtype).eps) * 16 > spacing:
         raise CaseError([f"resolution.spacing: {spacing:g} m is below what {np.dtype(dtype).name} resolves at the "
-                         f"patch coordinates (up to {float(np.max(np.abs(np.concatenate([lo, hi])))):.3g} m); "
+                         f"patch coordinates (up to {reach:.3g} m); "
                          'use "precision": "double" or move the geometry nearer the origin'])
 
 
@@ -284,12 +284,13 @@ class Simulation:
             else:
                 self._snapshot(writer)
         bar = ProgressBar(end, enabled=sys.stderr.isatty() if progress is None else progress, start_time=self.time)
-        loop = resume["loop"] if resume is not None else {
-            "next_output": self.time + interval if interval else math.inf, "collapsed": 0}
-        if resume is None or loop.get("interval") != interval:  # a restart may change the interval
+        # the loop's own state: the next output and checkpoint times and the collapsed-step count,
+        # continued from a checkpoint (whose intervals a restart may change)
+        loop = dict(resume["loop"]) if resume is not None else {"collapsed": 0}
+        if loop.get("interval", -1) != interval:
             loop["next_output"] = self.time + interval if interval else math.inf
         loop["interval"] = interval
-        if resume is None or loop.get("every") != every:
+        if loop.get("every", -1) != every:
             loop["next_checkpoint"] = self.time + every if every else math.inf
         loop["every"] = every
         start_wall, start_steps, error = _time.perf_counter(), self.steps, None
