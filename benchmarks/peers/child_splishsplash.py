@@ -186,6 +186,12 @@ def main():
                 par["viscosity"] = {"_error": str(e)}
             rec.setup_done(n, par,
                            note="set-up includes the volume-map generation and the first step")
+            disorder = float(spec.get("disorder", 0.0))
+            if disorder:
+                # the perturbed start of the stability map: the buffer is the solver's own memory
+                x = np.asarray(fm.getFieldBuffer("position"))
+                rng = np.random.default_rng(int(spec.get("disorder_seed", 1)))
+                x[:n, :2] += (rng.uniform(-disorder, disorder, (n, 2)) * spec["spacing"]).astype(x.dtype)
             rec.start_loop(t, state["steps"])
         if rec.due(t) or t >= spec["end_time"]:
             n = fm.numActiveParticles()

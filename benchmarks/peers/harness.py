@@ -304,11 +304,15 @@ def _read_json(p: Path):
 
 
 def execute(solver: str, case: str, res_label: str, spacing: float, out_dir: Path, timeout: float,
-            settings: dict | None = None, nice: int = 10, log=print) -> dict:
-    """Runs one (solver, case, resolution[, greenwater settings]) and returns its record."""
+            settings: dict | None = None, nice: int = 10, log=print, spec_extra: dict | None = None,
+            variant: str | None = None) -> dict:
+    """Runs one (solver, case, resolution[, greenwater settings]) and returns its record.
+    ``spec_extra``: fields added to the child's specification (a peer's ``solver_settings``, an
+    initial ``disorder``); ``variant``: the run's label in place of the settings' (stability.py)."""
     s = SOLVERS[solver]
     c = CASES[case]()
-    variant = variant_label(settings) if solver == "greenwater" else "default"
+    if variant is None:
+        variant = variant_label(settings) if solver == "greenwater" else "default"
     tag = f"{case}_{res_label}_{solver}" + ("" if variant == "default" else f"_{hashlib.sha1(variant.encode()).hexdigest()[:8]}")
     work = out_dir / "work" / tag
     if work.exists():
@@ -322,6 +326,7 @@ def execute(solver: str, case: str, res_label: str, spacing: float, out_dir: Pat
         return _execute_openfoam(record, c, spacing, work, timeout, nice, log)
     spec = {k: v for k, v in c.items() if k != "resolutions"}
     spec.update(spacing=spacing, work_dir=str(work), variant_method=s["method"], sensor_support=2.0)
+    spec.update(spec_extra or {})
     if solver == "greenwater":
         spec["greenwater_settings"] = settings or {}
     (work / "spec.json").write_text(json.dumps(spec, indent=1))

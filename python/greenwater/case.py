@@ -27,6 +27,10 @@ fluid.viscosity                    kinematic, m^2/s, >= 0 (required)
 fluid.flood_points                 points the initial fill starts from (required); the thesis's
                                    example spells it ``flood_point`` with one point: accepted
 fluid.initial_velocity             d-vector [zeros]
+fluid.initial_disorder             random displacement of the initial fill's points, uniform in
+                                   [-x, x] spacings per coordinate, 0 <= x <= 0.3 [0]: a perturbed
+                                   start for stability studies (benchmarks/peers/stability.py)
+fluid.disorder_seed                integer seed of that displacement [1]
 pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrcgstab"
                                    ["qmrcgstab"]; the thesis's "qmr" means "tfqmr"
 pressure_solver.max_iterations     integer, 1 <= x <= 1e6 [700]
@@ -148,7 +152,8 @@ _N = case_default
 CASE_DEFAULTS = {
     "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
          "gravity": "gravity", "end_time": None},
-    "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros"},
+    "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros",
+              "initial_disorder": 0.0, "disorder_seed": 1},
     "pressure_solver": {k: _N("pressure_solver", k) for k in
                         ("solver", "max_iterations", "max_error", "preconditioner", "positive_stencil")},
     "integration": {k: _N("integration", k) for k in ("velocity", "position")},
@@ -528,6 +533,8 @@ class _Validator:
             "viscosity": lambda p, x: self.number(p, x, ge=0, unit="kinematic, m^2/s"),
             "flood_points": lambda p, x: self.points(p, x, at_least=1),
             "initial_velocity": self.vector,
+            "initial_disorder": lambda p, x: self.number(p, x, ge=0, le=0.3, unit="spacings"),
+            "disorder_seed": lambda p, x: self.number(p, x, ge=0, integer=True),
         }, extra=("flood_point",), satisfied=("flood_points",) if single else ())
         if single and "flood_points" in given:
             self.error("fluid.flood_point", "give either flood_point (one point) or flood_points (a list of points), "

@@ -57,3 +57,19 @@ def test_the_fill_is_reported(tmp_path, capsys):
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["fill"]["volume_requested"] == pytest.approx(exact)
     assert summary["fill"]["points_added"] == 10  # half of the 20-column layer at 0.15 m
+
+
+@pytest.mark.parametrize("d", [2, 3])
+def test_initial_disorder_moves_each_coordinate_by_at_most_its_amplitude(d):
+    case, _ = tank(d, 0.14)
+    still = np.asarray(gw.Simulation(case, name="fill").positions)
+    case["fluid"]["initial_disorder"] = 0.2
+    moved = np.asarray(gw.Simulation(case, name="fill").positions)
+    again = np.asarray(gw.Simulation(case, name="fill").positions)
+    shift = moved - still
+    assert np.abs(shift).max() <= 0.2 * 0.02 + 1e-12
+    assert np.abs(shift).max() > 0.15 * 0.02  # uniform in [-0.2, 0.2] spacings: some near the bound
+    assert abs(shift.mean()) < 0.01 * 0.02  # no drift of the whole fill
+    np.testing.assert_array_equal(moved, again)  # the same seed, the same start
+    case["fluid"]["disorder_seed"] = 7
+    assert not np.array_equal(np.asarray(gw.Simulation(case, name="fill").positions), moved)

@@ -62,7 +62,8 @@ ALTERNATIVES = {
 }
 #: Case fields the Python layer consumes itself (set-up, output), never the core's settings.
 PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("device",), ("end_time",),
-               ("fluid", "flood_points"), ("fluid", "initial_velocity"),
+               ("fluid", "flood_points"), ("fluid", "initial_velocity"), ("fluid", "initial_disorder"),
+               ("fluid", "disorder_seed"),
                ("output", "directory"), ("output", "interval"), ("output", "probes_every_step"),
                ("output", "checkpoint_interval")}
 
