@@ -40,6 +40,7 @@ add_library(greenwater_core STATIC
   cpp/src/poisson.cpp
   cpp/src/weighting.cpp
   cpp/src/solver/advection.cpp
+  cpp/src/solver/bodies.cpp
   cpp/src/solver/boundary_points.cpp
   cpp/src/solver/checkpoint.cpp
   cpp/src/solver/cleanup.cpp
@@ -95,7 +96,7 @@ endif()
 if(GREENWATER_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE cpp/bindings/module.cpp cpp/bindings/operators_bindings.cpp cpp/bindings/poisson_bindings.cpp cpp/bindings/settings_bindings.cpp cpp/bindings/solver_bindings.cpp)
+  pybind11_add_module(_core MODULE cpp/bindings/module.cpp cpp/bindings/operators_bindings.cpp cpp/bindings/poisson_bindings.cpp cpp/bindings/settings_bindings.cpp cpp/bindings/solver_bindings.cpp cpp/bindings/body_bindings.cpp)
   target_link_libraries(_core PRIVATE greenwater::core)
   target_compile_definitions(_core PRIVATE GREENWATER_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION greenwater)

@@ -16,6 +16,7 @@ void bind_operators(py::module_& m);
 void bind_poisson(py::module_& m);
 void bind_settings(py::module_& m);
 void bind_solver(py::module_& m);
+void bind_bodies(py::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -63,5 +64,6 @@ PYBIND11_MODULE(_core, m) {
   gw::bindings::bind_operators(m);
   gw::bindings::bind_poisson(m);
   gw::bindings::bind_settings(m);
+  gw::bindings::bind_bodies(m);
   gw::bindings::bind_solver(m);
 }

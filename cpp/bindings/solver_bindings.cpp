@@ -8,6 +8,7 @@
 #include "greenwater/geometry.hpp"
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
+#include "body_bindings.hpp"
 #include "numpy_views.hpp"
 
 namespace gw::bindings {
@@ -183,6 +184,35 @@ void bind(py::module_& m, const std::string& suffix) {
       .def_property_readonly("total_removed", &S::total_removed)
       .def_property_readonly("rest_density", &S::rest_density)
       .def_property_readonly("wall_weight", &S::wall_weight)
+      .def(
+          "add_body",
+          [](S& s, const std::string& name, const std::vector<Index>& patches, const py::object& law,
+             const py::object& centre) {
+            const auto c = centre.cast<std::vector<double>>();
+            if (static_cast<int>(c.size()) != Dim) throw py::value_error("centre must have " + std::to_string(Dim) + " components");
+            Vec<Dim, double> c0;
+            for (int a = 0; a < Dim; ++a) c0[a] = c[static_cast<std::size_t>(a)];
+            return s.add_body(name, patches, motion_law_of<Dim>(law, c0));
+          },
+          py::arg("name"), py::arg("patches"), py::arg("law"), py::arg("centre"),
+          "Makes solid patches (indices) one rigid body moved by `law` (a PrescribedMotion or a callable t -> dict); "
+          "`centre`: its reference point at t = 0 (the callable's default centre)")
+      .def(
+          "set_gravity",
+          [](S& s, const py::array& g) { s.set_gravity(points_of<Dim, Real>(g.attr("reshape")(1, Dim), "gravity")[0]); },
+          py::arg("gravity"), "The body force per unit mass from the next step on (a tank's own frame: g - a_tank)")
+      .def_property_readonly("body_count", &S::body_count)
+      .def("body_state", [](const S& s, Index b) { return body_state_dict<Dim>(s.body_state(b)); }, py::arg("body"))
+      .def(
+          "set_body_law",
+          [](S& s, Index b, const py::object& law, const py::object& centre) {
+            const auto c = centre.cast<std::vector<double>>();
+            if (static_cast<int>(c.size()) != Dim) throw py::value_error("centre must have " + std::to_string(Dim) + " components");
+            Vec<Dim, double> c0;
+            for (int a = 0; a < Dim; ++a) c0[a] = c[static_cast<std::size_t>(a)];
+            s.set_body_law(b, motion_law_of<Dim>(law, c0));
+          },
+          py::arg("body"), py::arg("law"), py::arg("centre"))
       .def("set_fluid_velocity",
            [](S& s, const py::array& u) { s.set_fluid_velocity(points_of<Dim, Real>(u, "velocity")); }, py::arg("velocity"))
       .def("save_state", [](const S& s) { return py::bytes(s.save_state()); },

@@ -15,6 +15,7 @@
 
 #include "../src/poisson.cpp"
 #include "../src/solver/advection.cpp"
+#include "../src/solver/bodies.cpp"
 #include "../src/solver/boundary_points.cpp"
 #include "../src/solver/checkpoint.cpp"
 #include "../src/solver/cleanup.cpp"

@@ -18,8 +18,8 @@ name                               prefix of the output files [the file stem; fo
 description                        free text [""]
 dimensions                         2 or 3 (required)
 precision                          "single" | "double" ["double"]
-device                             "cpu" | "auto" ["cpu"]; "gpu" is refused: the flow solver runs on
-                                   the CPU (OpenMP) in this version
+device                             "cpu" | "auto" | "gpu" ["cpu"]; the flow solver runs on the CPU
+                                   (OpenMP) in this version: "gpu" runs there with a warning
 gravity                            d-vector, m/s^2 [[0, -9.81] / [0, 0, -9.81]]
 end_time                           simulated time to stop at, > 0 [None: the CLI's --until]
 fluid.density                      kg/m^3, > 0 (required)
@@ -101,6 +101,10 @@ divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69),
 output.directory                   results folder, relative to the case file [None: the CLI's]
 output.interval                    seconds between VTU snapshots, > 0 [None: first and last only]
 output.probes_every_step           write probes.csv every step [true]
+statistics.start                   s: the load statistics of summary.json (the pressure impulse per
+                                   period of a periodic body motion) and events.csv start here [0]
+statistics.event_threshold         Pa: a probe's impact event is where its pressure exceeds this
+                                   [None: 20 % of the probe's peak] (greenwater/statistics.py)
 output.checkpoint_interval         simulated seconds between checkpoints (checkpoint_NNNNN.npz in the
                                    results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
@@ -124,11 +128,31 @@ rotate             2D: degrees about the origin; 3D: {"axis": non-zero 3-vector,
                    [None]; applied after scale, before translate
 wall               solid only: "no_slip" | "free_slip" ["no_slip"]
 wall_velocity      solid only: tangential velocity of the surface, the geometry stays put [zeros]
-probes             pressure probes fixed to the patch, world coordinates [[]]
+probes             pressure probes fixed to the patch, world coordinates at t = 0 [[]]; named
+                   NAME.p0, NAME.p1, ... after the fixed probes, and moving with the patch
+body               solid only: the name of the rigid body the patch belongs to [the patch's own
+                   name when it has a motion]; patches of one body move together, and one of
+                   them gives the motion
+centre_of_gravity  the body's reference point at t = 0, d-vector: rotations turn about it and
+                   its moment refers to it [the centre of the body's patches' bounding box]
+velocity           appendix J: [[t, [u, v(, w)]], ...], m/s, linear in time between rows (the
+                   first and last rows held outside them); the displacement is its integral
+angular_velocity   [[t, omega], ...] (2D: rad/s about z; 3D: [wx, wy, wz] rad/s), likewise
+oscillation        appendix J: {"period": s (required), "direction": d-vector, its magnitude the
+                   translation amplitude in m [zeros], "axis": 2D degrees / 3D vector whose
+                   magnitude is the rotation amplitude in degrees [0], "damping": 1/s [0]}:
+                   displacement direction e^(-damping t) sin(2 pi t / period), likewise the angle
+motion             a motion table, {"file": CSV path relative to the case file, "angles":
+                   "degrees" | "radians" ["degrees"]}: columns time, the displacement of the
+                   reference point (d columns) and optionally the angle (2D: 1 column about z;
+                   3D: 3 columns of a rotation vector); a header line is allowed; values are
+                   taken relative to those at t = 0 and interpolated by cubic Hermite splines
 =================  ============================================================================
 
-Not supported yet, and refused with a message saying so: the moving-patch fields ``velocity`` and
-``oscillation`` (planned with moving bodies) and the top-level ``tank`` (open boundaries).
+The motions of one body add up (displacements add, rotations compose). Python's
+``Simulation.bodies[NAME].set_motion(callable)`` gives any other law.
+
+Not supported yet, and refused with a message saying so: the top-level ``tank`` (open boundaries).
 """
 
 from __future__ import annotations
@@ -166,8 +190,11 @@ CASE_DEFAULTS = {
     "divergence_damping": {k: _N("divergence_damping", k) for k in
                            ("lambda_c", "c_min", "lambda_b", "wall_layers", "density_source", "sound_speed")},
     "output": {"directory": None, "interval": None, "probes_every_step": True, "checkpoint_interval": None},
+    "statistics": {"start": 0.0, "event_threshold": None},
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
-              "wall": "no_slip", "wall_velocity": "zeros", "probes": []},
+              "wall": "no_slip", "wall_velocity": "zeros", "probes": [], "body": None,
+              "centre_of_gravity": None, "velocity": None, "angular_velocity": None, "oscillation": None,
+              "motion": None},
 }
 
 #: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
@@ -180,15 +207,15 @@ GEOMETRIES = {"polyline": (2,), "triangle": (3,), "quad": (3,), "box": (2, 3), "
 _GEOMETRY_FIELDS = {"polyline": ("points", "closed"), "triangle": ("points",), "quad": ("points",),
                     "box": ("min", "max"), "mesh": ("file", "scale")}
 _POINT_COUNTS = {"triangle": 3, "quad": 4}
+#: The patch fields that move a body.
+MOTION_FIELDS = ("velocity", "angular_velocity", "oscillation", "motion")
 _UNSUPPORTED = {
     "tank": "open boundaries are not supported yet; remove the field",
-    "velocity": "moving patches are not supported yet (planned with moving bodies); remove the field",
-    "oscillation": "moving patches are not supported yet (planned with moving bodies); remove the field",
     "lambda_v": "removed: the wall-normal velocity feedback (3.74) was measured no better than (3.75) with lambda_b alone; delete the field",
     "take_back": 'replaced by reordering.velocity: "keep" (the default), "take_back" (what true meant) or "projection"',
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
-             "free_surface", "divergence_damping", "output")
+             "free_surface", "divergence_damping", "output", "statistics")
 _TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes")
 
 
@@ -308,10 +335,8 @@ class _Validator:
         return x
 
     def device(self, path, x):
-        if x == "gpu":
-            self.error(path, 'the flow solver runs on the CPU (OpenMP) in this version; set "device" to "cpu" or "auto"')
-            return None
-        return self.choice(path, x, ("cpu", "auto"))
+        # "gpu" (the thesis's example) is accepted: Simulation warns that the step runs on the CPU
+        return self.choice(path, x, ("cpu", "auto", "gpu"))
 
     def number_or_auto(self, path, x, what="a number >= 0", unit=""):
         """A number >= 0 or the string "auto"; ``what`` names the number in the error."""
@@ -479,13 +504,25 @@ class _Validator:
             "probes_every_step": self.boolean,
             "checkpoint_interval": lambda p, x: self.optional_positive(p, x, "s"),
         })
+        case["statistics"], _ = self.section("statistics", raw.get("statistics", {}), {
+            "start": lambda p, x: self.number(p, x, ge=0, unit="s"),
+            "event_threshold": lambda p, x: None if x is None else self.number(p, x, unit="Pa"),
+        })
         case["patches"] = self.patches(raw.get("patches"), "patches" in raw)
 
+        case["bodies"] = self.bodies(case["patches"])
+
         probes = self.points("probes", raw.get("probes", [])) or []
-        for patch in case["patches"].values():
-            probes += [list(p) for p in patch.get("probes") or []]
+        names = [f"p{i}" for i in range(len(probes))]
+        owners = [None] * len(probes)
+        for pname, patch in case["patches"].items():
+            mine = [list(p) for p in patch.get("probes") or []]
+            probes += mine
+            names += [f"{pname}.p{i}" for i in range(len(mine))]
+            owners += [pname] * len(mine)
         case["probes"] = probes
-        case["probe_names"] = [f"p{i}" for i in range(len(probes))]
+        case["probe_names"] = names
+        case["probe_patches"] = owners  # the patch a probe is fixed to (it moves with its body), or None
         case["wave_probes"] = self.points("wave_probes", raw.get("wave_probes", [])) or []
         case["wave_probe_names"] = [f"w{i}" for i in range(len(case["wave_probes"]))]
         return case
@@ -592,7 +629,7 @@ class _Validator:
 
     def patch(self, path, raw):
         every = tuple(CASE_DEFAULTS["patch"]) + tuple(f for fs in _GEOMETRY_FIELDS.values() for f in fs)
-        raw = self.obj(path, raw, tuple(dict.fromkeys(every)), unsupported=("velocity", "oscillation")) or {}
+        raw = self.obj(path, raw, tuple(dict.fromkeys(every))) or {}
         kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface")) if "type" in raw else None
         geometry = self.choice(f"{path}.geometry", raw["geometry"], tuple(GEOMETRIES)) if "geometry" in raw else None
         for key in ("type", "geometry"):
@@ -608,9 +645,10 @@ class _Validator:
             if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
                 self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
         if kind == "free_surface":
-            for key in ("wall", "wall_velocity"):
+            for key in ("wall", "wall_velocity", *MOTION_FIELDS, "body", "centre_of_gravity"):
                 if key in raw:
-                    self.error(f"{path}.{key}", "only solid patches have walls; remove it")
+                    what = "walls" if key.startswith("wall") else "motion"
+                    self.error(f"{path}.{key}", f"only solid patches have {what}; remove it")
 
         out = {"type": kind, "geometry": geometry}
         if geometry in ("polyline", "triangle", "quad"):
@@ -636,6 +674,12 @@ class _Validator:
             "wall": lambda p, x: self.choice(p, x, ("no_slip", "free_slip")),
             "wall_velocity": self.vector,
             "probes": self.points,
+            "body": self.name,
+            "centre_of_gravity": lambda p, x: None if x is None else self.vector(p, x),
+            "velocity": lambda p, x: None if x is None else self.rate_table(p, x, angular=False),
+            "angular_velocity": lambda p, x: None if x is None else self.rate_table(p, x, angular=True),
+            "oscillation": lambda p, x: None if x is None else self.oscillation(p, x),
+            "motion": lambda p, x: None if x is None else self.motion_table(p, x),
         }
         for key, check in checks.items():
             sub = f"{path}.{key}"
@@ -643,6 +687,126 @@ class _Validator:
         if kind != "solid":
             out["wall"] = out["wall_velocity"] = None
         return out
+
+    # ---- moving bodies ---------------------------------------------------------------------------
+    def angular(self, path, x):
+        """An angular quantity: a number in 2D (about z), a 3-vector in 3D."""
+        if self.d == 2:
+            return self.number(path, x)
+        return self.vector(path, x) if self.d == 3 else None
+
+    def rate_table(self, path, x, angular):
+        """[[t, value], ...] with increasing times."""
+        what = "[[t, omega], ...]" if angular else "[[t, [u, v" + (", w" if self.d == 3 else "") + "]], ...]"
+        if not isinstance(x, list) or not x:
+            self.error(path, f"expected a table {what} with at least one row, got {_show(x)}")
+            return None
+        rows, last = [], -math.inf
+        for i, row in enumerate(x):
+            if not isinstance(row, list) or len(row) != 2:
+                self.error(f"{path}[{i}]", f"expected a row [t, value] as in {what}, got {_show(row)}")
+                return None
+            t = self.number(f"{path}[{i}][0]", row[0], unit="s")
+            v = self.angular(f"{path}[{i}][1]", row[1]) if angular else self.vector(f"{path}[{i}][1]", row[1])
+            if t is None or v is None:
+                return None
+            if not t > last:
+                self.error(f"{path}[{i}][0]", f"times must increase from row to row ({t:g} after {last:g})")
+                return None
+            last = t
+            rows.append([t, v])
+        return rows
+
+    def oscillation(self, path, x):
+        x = self.obj(path, x, ("period", "direction", "axis", "damping"))
+        if x is None:
+            return None
+        out = {"period": self.number(f"{path}.period", x["period"], gt=0, unit="s") if "period" in x else None,
+               "direction": self.vector(f"{path}.direction", x["direction"]) if "direction" in x else [0.0] * self.d,
+               "axis": (self.angular(f"{path}.axis", x["axis"]) if "axis" in x
+                        else (0.0 if self.d == 2 else [0.0, 0.0, 0.0])),
+               "damping": self.number(f"{path}.damping", x["damping"], ge=0, unit="1/s") if "damping" in x else 0.0}
+        if "period" not in x:
+            self.error(f"{path}.period", "required field is missing (the oscillation's period, s)")
+        return out
+
+    def motion_table(self, path, x):
+        """{"file": CSV, "angles": "degrees" | "radians"} (or the file name alone), read here."""
+        if isinstance(x, str):
+            x = {"file": x}
+        x = self.obj(path, x, ("file", "angles"))
+        if x is None:
+            return None
+        unit = self.choice(f"{path}.angles", x["angles"], ("degrees", "radians")) if "angles" in x else "degrees"
+        if "file" not in x:
+            self.error(f"{path}.file", "required field is missing (a CSV of time, displacement and angles)")
+            return None
+        name = self.string(f"{path}.file", x["file"])
+        if name is None:
+            return None
+        full = os.path.normpath(os.path.join(self.base_dir, os.path.expanduser(name)))
+        try:
+            with open(full, encoding="utf-8") as f:
+                lines = [ln.strip() for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
+        except OSError as e:
+            self.error(f"{path}.file", f"cannot read {full}: {e.strerror or e} (relative paths start at the case "
+                                       "file's folder)")
+            return None
+        rows = []
+        for k, line in enumerate(lines):
+            cells = [c.strip() for c in line.replace(";", ",").split(",")]
+            try:
+                rows.append([float(c) for c in cells])
+            except ValueError:
+                if k == 0:
+                    continue  # a header line
+                self.error(f"{path}.file", f"{full}, line {k + 1}: not numbers: {line[:60]!r}")
+                return None
+        turn = 1 if self.d == 2 else 3
+        widths = {1 + self.d, 1 + self.d + turn}
+        if len(rows) < 2 or any(len(r) not in widths for r in rows) or len({len(r) for r in rows}) != 1:
+            self.error(f"{path}.file", f"{full}: expected at least two rows of {1 + self.d} columns (time, "
+                                       f"displacement) or {1 + self.d + turn} (and the angle{'s' if turn > 1 else ''})")
+            return None
+        t = [r[0] for r in rows]
+        if not all(math.isfinite(v) for r in rows for v in r) or any(b <= a for a, b in zip(t, t[1:])):
+            self.error(f"{path}.file", f"{full}: times must increase from row to row and every value must be finite")
+            return None
+        scale = math.pi / 180 if unit == "degrees" else 1.0
+        return {"file": full, "angles": unit, "time": t, "displacement": [r[1:1 + self.d] for r in rows],
+                "angle": [([v * scale for v in r[1 + self.d:]] or [0.0] * turn) for r in rows]}
+
+    def bodies(self, patches):
+        """{body: {"patches": [...], "centre_of_gravity", and the motion fields}} from the patches."""
+        bodies = {}
+        for name, p in patches.items():
+            if p.get("type") != "solid":
+                continue
+            moving = [k for k in MOTION_FIELDS if p.get(k) is not None]
+            body = p.get("body") or (name if moving else None)
+            if body is None:
+                continue
+            b = bodies.setdefault(body, {"patches": [], "centre_of_gravity": None, "source": None,
+                                         **{k: None for k in MOTION_FIELDS}})
+            b["patches"].append(name)
+            if p.get("centre_of_gravity") is not None:
+                if b["centre_of_gravity"] is not None and b["centre_of_gravity"] != p["centre_of_gravity"]:
+                    self.error(f"patches.{name}.centre_of_gravity", f"body {body!r} has another centre_of_gravity on "
+                                                                   "another of its patches; give it once")
+                b["centre_of_gravity"] = p["centre_of_gravity"]
+            if moving:
+                if b["source"] is not None:
+                    self.error(f"patches.{name}.{moving[0]}", f"body {body!r} already has its motion from patch "
+                                                             f"{b['source']!r}; give the motion on one patch of a body")
+                    continue
+                b["source"] = name
+                for k in MOTION_FIELDS:
+                    b[k] = p.get(k)
+        for body, b in bodies.items():
+            if b["source"] is None:
+                self.error(f"patches.{b['patches'][0]}.body", f"body {body!r} has no motion: give velocity, "
+                                                              "angular_velocity, oscillation or motion on one of its patches")
+        return bodies
 
     def patch_points(self, path, raw, geometry):
         if "points" not in raw:

@@ -34,7 +34,7 @@ FORMAT = 1
 
 #: Case fields a restart may change (dotted paths; a path covers the fields below it).
 RESTART_FIELDS = ("end_time", "description", "output.interval", "output.checkpoint_interval", "output.directory",
-                  "output.probes_every_step", "probes", "probe_names", "wave_probes", "wave_probe_names",
+                  "output.probes_every_step", "probes", "probe_names", "probe_patches", "wave_probes", "wave_probe_names",
                   "patches.*.probes")
 
 

@@ -5,8 +5,10 @@ vertex cell per point, so ParaView can triangulate the cloud with its Delaunay f
 
     NAME_00000.vtu ...   one point cloud per snapshot, 2D data padded to 3 components
     NAME.pvd             VTK collection of the snapshots with their times (open this in ParaView)
-    probes.csv           time, pressure probes p0..., wave-probe elevations w0...
+    probes.csv           time, pressure probes p0..., NAME.p0... (fixed to patch NAME), wave-probe elevations w0...
+    body_NAME.csv        per step: a moving body's centre, orientation, velocities, the fluid's force and moment
     log.csv              one row of step statistics per call
+    events.csv           impact events of every probe and body force component (greenwater.statistics)
     summary.json         end-of-run figures
 
 Files stay valid if the run stops between two calls: every snapshot and the index are written to
@@ -151,16 +153,20 @@ class ResultWriter:
         os.makedirs(self.directory, exist_ok=True)
         self._probes = _Table(os.path.join(self.directory, "probes.csv"))
         self._log = _Table(os.path.join(self.directory, "log.csv"))
+        self._bodies: dict[str, _Table] = {}
 
     def state(self) -> dict:
         """What a checkpoint keeps of the writer: the rows of each table and the snapshots."""
-        return {"probe_rows": self._probes.rows, "log_rows": self._log.rows, "snapshots": list(self.snapshots)}
+        return {"probe_rows": self._probes.rows, "log_rows": self._log.rows, "snapshots": list(self.snapshots),
+                "body_rows": {k: t.rows for k, t in self._bodies.items()}}
 
     def resume(self, state: dict):
         """Continues the results of a checkpoint (``state()``): the tables keep their first rows,
         the PVD its snapshots; later rows, snapshots and their VTU files are dropped."""
         self._probes.resume(state["probe_rows"], ["time", *self.probe_names, *self.wave_probe_names])
         self._log.resume(state["log_rows"])
+        for name, rows in state.get("body_rows", {}).items():
+            self._body_table(name).resume(rows)
         self.snapshots = [(float(t), f) for t, f in state["snapshots"]]
         kept = {f for _, f in self.snapshots}
         for f in os.listdir(self.directory):
@@ -229,6 +235,29 @@ class ResultWriter:
         row.update(zip(self.wave_probe_names, map(float, elevations)))
         self._probes.write(row)
 
+    def _body_table(self, name) -> _Table:
+        if name not in self._bodies:
+            self._bodies[name] = _Table(os.path.join(self.directory, f"body_{name}.csv"))
+        return self._bodies[name]
+
+    def body(self, name: str, columns, values):
+        """Appends one row to body_NAME.csv (greenwater.bodies.BODY_COLUMNS)."""
+        if len(columns) != len(values):
+            raise ValueError(f"body {name}: {len(values)} values for the {len(columns)} columns {list(columns)}")
+        self._body_table(name).write(dict(zip(columns, map(float, values))))
+
+    def events(self, rows):
+        """Writes events.csv, one impact event a row (greenwater.statistics.EVENT_COLUMNS)."""
+        from greenwater.statistics import EVENT_COLUMNS
+
+        def write(f):
+            w = csv.writer(f)
+            w.writerow(EVENT_COLUMNS)
+            for r in rows:
+                w.writerow([r[c] if c == "series" else _cell(float(r[c])) for c in EVENT_COLUMNS])
+
+        _atomic_write(self.path("events.csv"), write)
+
     def log(self, row: dict):
         """Appends ``row`` to log.csv; the first row's keys are the columns, later ones may leave some out."""
         self._log.write(row)
@@ -241,6 +270,8 @@ class ResultWriter:
     def close(self):
         self._probes.close()
         self._log.close()
+        for t in self._bodies.values():
+            t.close()
 
     def __enter__(self):
         return self

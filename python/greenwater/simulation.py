@@ -16,11 +16,13 @@ import math
 import os
 import sys
 import time as _time
+import warnings
 
 import numpy as np
 
 from greenwater import _core
 from greenwater.case import CaseError, load_case, validate_case
+from greenwater.bodies import BODY_COLUMNS, Body, default_centre, prescribed_motion
 from greenwater.geometry import build_patch, flood_fill, world_bounds
 from greenwater.initial_fill import match_volume
 from greenwater.settings import solver_settings
@@ -164,6 +166,25 @@ class Simulation:
                                np.asarray(c["fluid"]["initial_velocity"], self.dtype))
         except ValueError as e:
             raise CaseError([str(e)]) from None
+        # moving bodies: their laws from the case (greenwater.bodies)
+        solid_index = {n: i for i, (n, _) in enumerate(solids)}
+        #: the case's moving bodies by name (greenwater.bodies.Body)
+        self.bodies = {}
+        for bname, b in c["bodies"].items():
+            centre = b["centre_of_gravity"] or default_centre([(c["patches"][p], d) for p in b["patches"]]).tolist()
+            try:
+                law = prescribed_motion(d, b, centre)
+                index = self._solver.add_body(bname, [solid_index[p] for p in b["patches"]], law, list(centre))
+            except ValueError as e:
+                raise CaseError([f"patches.{b['source']}: {e}"]) from None
+            self.bodies[bname] = Body(self, index, bname, b["patches"], centre)
+        #: per body, its body_NAME.csv rows (BODY_COLUMNS) at every sample
+        self.body_series = {n: [] for n in self.bodies}
+        self._probe_body = [None if p is None else next((n for n, b in c["bodies"].items() if p in b["patches"]), None)
+                            for p in c["probe_patches"]]
+        if c["device"] == "gpu":
+            warnings.warn('device "gpu": the flow solver runs on the CPU (OpenMP) in this version; running on the CPU',
+                          stacklevel=3)
         # the settings the solver runs with, "auto" resolved (divergence_damping.sound_speed: 6 sqrt(g H))
         self.settings = self._solver.settings
         self.sound_speed = float(self.settings.sound_speed)
@@ -234,14 +255,28 @@ class Simulation:
     def fluid_volume(self) -> float:
         return self._solver.fluid_volume()
 
+    def probe_points(self) -> np.ndarray:
+        """Where the pressure probes are now: fixed ones where the case puts them, those fixed to a
+        moving patch carried by its body from where they were at t = 0."""
+        pts = self._probe_points
+        if any(b is not None for b in self._probe_body):
+            pts = pts.copy()
+            for name, body in self.bodies.items():
+                rows = [i for i, b in enumerate(self._probe_body) if b == name]
+                if rows:
+                    pts[rows] = body.to_world(self._probe_points[rows]).astype(self.dtype)
+        return pts
+
     def _sample(self):
         self._series["time"].append(self.time)
         if len(self._probe_points):
-            for name, v in zip(self.probe_names, self._solver.sample_pressure(self._probe_points)):
+            for name, v in zip(self.probe_names, self._solver.sample_pressure(self.probe_points())):
                 self._series[name].append(float(v))
         if len(self._wave_points):
             for name, v in zip(self.wave_probe_names, self._solver.wave_elevation(self._wave_points)):
                 self._series[name].append(float(v))
+        for name, body in self.bodies.items():
+            self.body_series[name].append(body.row(self.time))
 
     def _snapshot(self, writer):
         s = self._solver.state()
@@ -321,6 +356,8 @@ class Simulation:
                     writer.probes(self.time, [self._series[n][-1] for n in self.probe_names],
                                   [self._series[n][-1] for n in self.wave_probe_names])
                     writer.log({k: row[k] for k in _LOG_FIELDS})
+                    for name, body in self.bodies.items():
+                        writer.body(name, BODY_COLUMNS[self.dimensions], body.row(self.time))
                     if self.time >= loop["next_output"] - 1e-12:
                         self._snapshot(writer)
                         loop["next_output"] += interval
@@ -353,6 +390,7 @@ class Simulation:
                 if self.finished and (not interval or self._last_snapshot_time(writer) < self.time):
                     self._snapshot(writer)
                 writer.summary(summary)
+                writer.events(self.load_statistics()["events"])
                 writer.close()
             self.last_summary = summary
         return summary
@@ -363,7 +401,8 @@ class Simulation:
         ``solver_state``: the solver's bytes to store instead of its present state."""
         from greenwater import checkpoint
 
-        meta = {"case": self.case, "series": self._series, "log": self.log, "writer": writer.state(),
+        meta = {"case": self.case, "series": self._series, "body_series": self.body_series, "log": self.log,
+                "writer": writer.state(),
                 "loop": dict(loop or {}), "wall_seconds": self.wall_seconds, "output_seconds": self.output_seconds,
                 "initial_volume": self.initial_volume}
         state = solver_state if solver_state is not None else self._solver.save_state()
@@ -401,6 +440,7 @@ class Simulation:
         old_series = meta["series"]
         self._series = {k: list(old_series.get(k, [math.nan] * len(old_series["time"]))) for k in self._series}
         self.log = {k: list(meta["log"][k]) for k in _LOG_FIELDS}
+        self.body_series = {k: [list(r) for r in meta.get("body_series", {}).get(k, [])] for k in self.body_series}
         self.wall_seconds, self.output_seconds = meta["wall_seconds"], meta["output_seconds"]
         self.initial_volume = meta["initial_volume"]
         self._resume = {"directory": os.path.dirname(os.path.abspath(os.fspath(path))), "writer": meta["writer"],
@@ -410,6 +450,42 @@ class Simulation:
     @staticmethod
     def _last_snapshot_time(writer):
         return writer.snapshots[-1][0] if writer.snapshots else -math.inf
+
+    def motion_period(self) -> float | None:
+        """The period of the bodies' motion when it is periodic (an undamped oscillation, the same
+        for every body that has one, and no other motion), else None."""
+        periods = set()
+        for b in self.case["bodies"].values():
+            osc = b.get("oscillation")
+            if osc is None or osc["damping"] or any(b.get(k) for k in ("velocity", "angular_velocity", "motion")):
+                return None
+            periods.add(float(osc["period"]))
+        return periods.pop() if len(periods) == 1 else None
+
+    def load_statistics(self) -> dict:
+        """The pressure impulse per period of every probe (a periodic motion only) after
+        statistics.start, and the impact events of every probe and body force component
+        (greenwater.statistics)."""
+        from greenwater import statistics as st
+
+        start = self.case["statistics"]["start"]
+        threshold = self.case["statistics"]["event_threshold"]
+        t = np.asarray(self._series["time"], float)
+        out = {"start": start, "period": self.motion_period(), "impulse_per_period": {}, "events": []}
+        for name in self.probe_names:
+            p = np.asarray(self._series[name], float)
+            if out["period"]:
+                out["impulse_per_period"][name] = {k: v for k, v in st.impulse_per_period(
+                    t, p, out["period"], start).items() if k != "impulses"}
+            out["events"] += st.events(t, p, threshold, start, name=name)
+        cols = BODY_COLUMNS[self.dimensions]
+        for name, rows in self.body_series.items():
+            if not rows:
+                continue
+            a = np.asarray(rows, float)
+            for c in [c for c in cols if c[0] in "FM"]:
+                out["events"] += st.events(a[:, 0], np.abs(a[:, cols.index(c)]), None, start, name=f"{name}.{c}")
+        return out
 
     def summary(self, wall: float, steps: int, error=None) -> dict:
         vol = np.asarray(self.log["volume"], float)
@@ -435,4 +511,6 @@ class Simulation:
             # than the auto rule assumes, e.g. a body entering still water: set sound_speed)
             "max_speed_over_sound_speed": (float(np.max(self.log["max_speed"])) / self.sound_speed
                                            if self.sound_speed > 0 and steps else None),
+            "bodies": {n: dict(zip(BODY_COLUMNS[self.dimensions], r[-1])) for n, r in self.body_series.items() if r},
+            "statistics": {k: v for k, v in self.load_statistics().items() if k != "events"},
         }

@@ -32,7 +32,7 @@ def case_3d(**changes):
     return raw
 
 
-# Appendix J's example (section 5.5.3, LNG tank), with its moving `oscillation` field taken out.
+# Appendix J's example (section 5.5.3, LNG tank), as the thesis prints it.
 THESIS_EXAMPLE = {
     "description": "Sloshing in a swaying LNG tank",
     "dimensions": 2, "precision": "single", "device": "gpu", "gravity": [0, -9.81],
@@ -46,6 +46,7 @@ THESIS_EXAMPLE = {
         "tank": {"type": "solid", "geometry": "polyline",
                  "points": [[1.51, 0.0], [1.948, 0.438], [1.948, 1.859], [1.11, 2.697], [-1.11, 2.697],
                             [-1.948, 1.859], [-1.948, 0.438], [-1.51, 0.0], [1.51, 0.0]],
+                 "oscillation": {"period": 3.25, "direction": [-0.1, 0]},
                  "probes": [[1.656, 0.152]]},
     },
 }
@@ -67,7 +68,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["name"] == "dam" and c["description"] == "" and c["dimensions"] == 2
     assert (c["precision"], c["device"], c["gravity"], c["end_time"]) == ("double", "cpu", [0.0, -9.81], None)
     assert c["fluid"] == {"density": 1000.0, "viscosity": 1e-6, "flood_points": [[0.5, 0.2]],
-                          "initial_velocity": [0.0, 0.0]}
+                          "initial_velocity": [0.0, 0.0], "initial_disorder": 0.0, "disorder_seed": 1}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
                                     "preconditioner": "auto", "positive_stencil": "auto"}
     assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
@@ -79,11 +80,14 @@ def test_minimal_2d_case_gets_every_default():
     assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",
                                         "sound_speed": "auto"}
     assert c["output"] == {"directory": None, "interval": None, "probes_every_step": True, "checkpoint_interval": None}
+    assert c["statistics"] == {"start": 0.0, "event_threshold": None}
     assert c["patches"]["tank"] == {
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],
         "closed": True, "translate": [0.0, 0.0], "rotate": None, "wall": "no_slip", "wall_velocity": [0.0, 0.0],
-        "probes": []}
+        "probes": [], "body": None, "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
+        "oscillation": None, "motion": None}
     assert (c["probes"], c["probe_names"], c["wave_probes"], c["wave_probe_names"]) == ([], [], [], [])
+    assert c["bodies"] == {} and c["probe_patches"] == []
     assert all(isinstance(x, float) for x in c["patches"]["tank"]["points"][1])
 
 
@@ -93,7 +97,9 @@ def test_minimal_3d_case_gets_every_default():
     assert c["fluid"]["initial_velocity"] == [0.0, 0.0, 0.0]
     assert c["patches"]["tank"] == {"type": "solid", "geometry": "box", "min": [0.0, 0.0, 0.0], "max": [1.0, 1.0, 1.0],
                                     "translate": [0.0, 0.0, 0.0], "rotate": None, "wall": "no_slip",
-                                    "wall_velocity": [0.0, 0.0, 0.0], "probes": []}
+                                    "wall_velocity": [0.0, 0.0, 0.0], "probes": [], "body": None,
+                                    "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
+                                    "oscillation": None, "motion": None}
 
 
 def test_validation_does_not_change_its_input():
@@ -104,29 +110,23 @@ def test_validation_does_not_change_its_input():
 
 
 def test_thesis_example_validates():
-    # the example asks for the GPU, which the flow solver does not run on: the case layer says so
-    with pytest.raises(CaseError) as e:
-        validate_case(copy.deepcopy(THESIS_EXAMPLE), default_name="lng_tank")
-    assert any(m.startswith("device:") and '"cpu"' in m for m in e.value.errors), e.value.errors
-    c = validate_case(dict(copy.deepcopy(THESIS_EXAMPLE), device="auto"), default_name="lng_tank")
-    assert c["name"] == "lng_tank" and c["precision"] == "single" and c["device"] == "auto"
+    # the example asks for the GPU, which the flow solver does not run on: it runs on the CPU with a
+    # warning (Simulation); its tank oscillates (the LNG case of §5.5.3)
+    c = validate_case(copy.deepcopy(THESIS_EXAMPLE), default_name="lng_tank")
+    assert c["name"] == "lng_tank" and c["precision"] == "single" and c["device"] == "gpu"
     assert c["fluid"]["flood_points"] == [[0.0, 0.1]] and "flood_point" not in c["fluid"]
     assert c["pressure_solver"]["solver"] == "tfqmr"  # the thesis's "qmr"
     assert c["resolution"]["compact_radius"] == 2.8
     assert c["patches"]["tank"]["closed"] and not c["patches"]["water"]["closed"]
     assert c["patches"]["water"]["wall"] is None
-    assert c["probes"] == [[1.656, 0.152]] and c["probe_names"] == ["p0"]
+    assert c["bodies"]["tank"]["oscillation"] == {"period": 3.25, "direction": [-0.1, 0.0], "axis": 0.0, "damping": 0.0}
+    assert c["probes"] == [[1.656, 0.152]] and c["probe_names"] == ["tank.p0"] and c["probe_patches"] == ["tank"]
 
 
-def test_moving_and_open_boundaries_are_refused_for_now():
+def test_open_boundaries_are_refused_for_now():
     raw = copy.deepcopy(THESIS_EXAMPLE)
-    raw["patches"]["tank"]["oscillation"] = {"period": 3.25, "direction": [-0.1, 0]}
-    raw["patches"]["water"]["velocity"] = [[0, [0, 0]]]
     raw["tank"] = {"min": [0, 0], "max": [1, 1]}
     errors = errors_of(raw)
-    assert "patches.tank.oscillation: moving patches are not supported yet (planned with moving bodies); " \
-           "remove the field" in errors
-    assert any(e.startswith("patches.water.velocity: moving patches are not supported yet") for e in errors)
     assert any(e.startswith("tank: open boundaries are not supported yet") for e in errors)
 
 
@@ -136,7 +136,7 @@ def test_patch_probes_follow_the_global_ones():
                              "wall_velocity": [1, 0], "probes": [[0.5, 0.9]]}
     c = validate_case(raw)
     assert c["probes"] == [[0.1, 0.1], [0.2, 0.1], [0.5, 0.9]]
-    assert c["probe_names"] == ["p0", "p1", "p2"] and c["wave_probe_names"] == ["w0"]
+    assert c["probe_names"] == ["p0", "p1", "lid.p0"] and c["wave_probe_names"] == ["w0"]
     assert c["patches"]["lid"]["wall_velocity"] == [1.0, 0.0] and not c["patches"]["lid"]["closed"]
 
 

@@ -65,7 +65,7 @@ PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("d
                ("fluid", "flood_points"), ("fluid", "initial_velocity"), ("fluid", "initial_disorder"),
                ("fluid", "disorder_seed"),
                ("output", "directory"), ("output", "interval"), ("output", "probes_every_step"),
-               ("output", "checkpoint_interval")}
+               ("output", "checkpoint_interval"), ("statistics", "start"), ("statistics", "event_threshold")}
 
 
 def case_fields():

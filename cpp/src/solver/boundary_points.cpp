@@ -28,7 +28,8 @@ std::int64_t cell_key(const Vec<Dim, Real>& x, Real cell, int shift0 = 0, int sh
 /// Steps 1 and 4 of §4.1: last step's boundary points are discarded; every fluid point within
 /// projection_distance of a solid patch is projected onto it; the projection becomes a boundary
 /// point with the patch's normal (out of the fluid), the wall velocity (2.54) and acceleration
-/// (2.55) (fixed walls: the surface velocity of a lid, zero acceleration), and the fluid point
+/// (2.55) of its body (fixed walls: the surface velocity of a lid, zero acceleration; a moving
+/// body's are set again for the step's end by prescribe_wall_motion), and the fluid point
 /// as its parent. Projections closer than merge_distance to an earlier one (several points
 /// projecting onto one vertex of a convex corner) are dropped, in index order (deterministic).
 /// Velocity of the boundary point (table 2.1): no-slip u_b = g; free-slip u_b = the parent's
@@ -112,7 +113,10 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
     const Index k = nf + b;
     const auto& w = walls_[static_cast<std::size_t>(bpatch[b])];
     const VecT n = bn[b];
-    const VecT g = w.surface_velocity - w.surface_velocity.dot(n) * n;  // (2.54) for a fixed wall
+    const Index body = body_of_patch_.empty() ? -1 : body_of_patch_[static_cast<std::size_t>(bpatch[b])];
+    const BodyMotion<Dim, Real>* motion = body >= 0 ? &wall_motion_[static_cast<std::size_t>(bpatch[b])] : nullptr;
+    VecT g = w.surface_velocity - w.surface_velocity.dot(n) * n;  // a fixed wall's tangential surface velocity
+    if (motion) g += motion->point_velocity(bx[b]);                // (2.54) on a moving body
     cloud_.position[k] = bx[b];
     cloud_.normal[k] = n;
     cloud_.parent[k] = bparent[b];
@@ -124,7 +128,7 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
     } else {
       cloud_.velocity[k] = g;
     }
-    cloud_.acceleration[k] = VecT::Zero();  // (2.55) for a fixed wall
+    cloud_.acceleration[k] = motion ? motion->point_acceleration(bx[b]) : VecT::Zero();  // (2.55)
     cloud_.pressure[k] = cloud_.pressure[bparent[b]];
   }
 }
@@ -138,10 +142,22 @@ template <int Dim, class Real, class B>
 void FluidSolver<Dim, Real, B>::enforce_walls(const std::vector<VecT>& before) {
   const Real clear = Real(settings_.wall_clearance) * delta_;
   const Real reach = Real(3) * delta_ + clear;
-  for (std::size_t p = 0; p < patches_.size(); ++p)
-    parallel_for(B{}, n_fluid_,
-                 WallConstraintKernel<Dim, Real>{patches_[p].view(), walls_[p].surface_velocity, clear, reach, before.data(),
-                                                 cloud_.position.data(), cloud_.velocity.data()});
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    WallConstraintKernel<Dim, Real> k;
+    k.patch = patches_[p].view();
+    k.surface_velocity = walls_[p].surface_velocity;
+    k.clearance = clear;
+    k.reach = reach;
+    k.start = before.data();
+    k.x = cloud_.position.data();
+    k.u = cloud_.velocity.data();
+    if (!body_of_patch_.empty() && body_of_patch_[p] >= 0) {
+      k.moving = true;
+      k.motion = wall_motion_[p];
+      k.previous = previous_pose_[p];
+    }
+    parallel_for(B{}, n_fluid_, k);
+  }
 }
 
 #define GW_INSTANTIATE(D, R)                                          \

@@ -172,6 +172,7 @@ void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
       if (m != n) throw StateReader::error("the point arrays differ in length");
     if (n_fluid_ < 0 || nf > n || velocity_previous_.size() != nf || density_.size() != nf)
       throw StateReader::error("the fluid arrays do not match the fluid size");
+    place_bodies(time_);  // prescribed bodies: their placement is their law's at the loaded time
   } catch (...) {
     StateReader r(previous);
     read_header<Dim, Real>(previous, r);

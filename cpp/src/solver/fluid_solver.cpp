@@ -48,6 +48,7 @@ const char* phase_name(Phase p) {
     case Phase::momentum: return "momentum";
     case Phase::advection: return "advection";
     case Phase::pbd: return "pbd";
+    case Phase::bodies: return "bodies";
     default: return "unknown";
   }
 }
@@ -137,6 +138,11 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
     dt = Real(max_dt);
     rep.dt_limit = "end";
   }
+  if (!bodies_.empty()) {
+    timer.lap(Phase::pressure_setup);
+    prescribe_wall_motion(dt);  // the moving walls' g and dg/dt at t + dt
+    timer.lap(Phase::bodies);
+  }
   viscous_term();  // step 8
   pressure_sources(dt);  // step 9
   pressure_boundary_conditions();
@@ -144,15 +150,22 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
   timer.lap(Phase::pressure_setup);
   solve_pressure(rep);  // step 10
   timer.lap(Phase::krylov);
+  if (!bodies_.empty()) {
+    integrate_body_loads();
+    timer.lap(Phase::bodies);
+  }
   momentum(dt);  // steps 11-12
   timer.lap(Phase::momentum);
   advect(dt);  // step 13
   timer.lap(Phase::advection);
+  if (!bodies_.empty()) {
+    move_bodies();  // the walls to t + dt, before the volume conservation and the wall constraint
+    timer.lap(Phase::bodies);
+  }
   conserve_volume(dt);  // step 14
   enforce_walls(state_.position_start);  // the boundary points stay in the cloud until the next step, for output
   rep.removed = static_cast<int>(remove_outside());  // step 15
   timer.lap(Phase::pbd);
-  // bodies: moving and free bodies advance here (their loads from this step's pressure)
   finish_step(dt, rep);
   return rep;
 }

@@ -22,6 +22,7 @@
 #include "greenwater/parallel.hpp"
 #include "greenwater/point_cloud.hpp"
 #include "greenwater/poisson.hpp"
+#include "greenwater/solver/body_motion.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
 namespace gw {
@@ -34,6 +35,15 @@ template <int Dim, class Real>
 struct WallCondition {
   bool free_slip = false;
   Vec<Dim, Real> surface_velocity = Vec<Dim, Real>::Zero();  // tangential velocity of a fixed wall (a lid)
+};
+
+/// A rigid body's state for output: its motion now and the fluid's load in the last step.
+template <int Dim>
+struct BodyState {
+  std::string name;
+  std::vector<Index> patches;  // indices into the solver's solid patches
+  BodyMotion<Dim, double> motion;
+  BodyLoads<Dim> loads;
 };
 
 /// What one step did, for the log.
@@ -54,7 +64,7 @@ struct StepReport {
 
 /// Phases of the step, in order.
 enum class Phase : int {
-  boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, count
+  boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, bodies, count
 };
 const char* phase_name(Phase p);
 
@@ -123,6 +133,25 @@ class FluidSolver {
   std::string save_state() const;
   void load_state(const std::string& bytes);
 
+  // ---- moving bodies (bodies.cpp, thesis §2.8) ----
+  /// Makes the solid patches `patches` (indices into the constructor's list) one rigid body moved
+  /// by `law` (its BodyMotion at any time; the patches' coordinates are its placement at t = 0,
+  /// so law(0).pose is normally the identity). The patches are placed at law(time()) at once.
+  /// Returns the body's index. Throws std::invalid_argument for a patch that is unknown or
+  /// already in a body.
+  Index add_body(std::string name, std::vector<Index> patches, MotionLaw<Dim> law);
+  Index body_count() const { return static_cast<Index>(bodies_.size()); }
+  /// The body's motion at time() and the fluid's load on it in the last step.
+  BodyState<Dim> body_state(Index body) const;
+  /// Replaces the body force per unit mass f (gravity) from the next step on: a tank solved in its
+  /// own frame takes f = g - a_frame (the inertial force of its rigid motion).
+  void set_gravity(const VecT& g) {
+    gravity_ = g;
+    for (int a = 0; a < Dim; ++a) settings_.gravity[a] = double(g[a]);
+  }
+  /// Replaces a body's law (a coupling that drives it from outside); takes effect at the next step.
+  void set_body_law(Index body, MotionLaw<Dim> law);
+
   /// Accumulated wall seconds per phase since construction.
   const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
 
@@ -148,6 +177,10 @@ class FluidSolver {
   void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
   void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp
   Index remove_outside();                               // cleanup.cpp, step 15
+  void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
+  void integrate_body_loads();                          // bodies.cpp: force and moment on each body
+  void move_bodies();                                   // bodies.cpp: the patches to their t + dt placement
+  void place_bodies(double t);                          // bodies.cpp: every body at law(t)
   void finish_step(Real dt, StepReport& rep);           // fluid_solver.cpp
   template <class Archive>
   void state_records(Archive& a);                       // checkpoint.cpp: what save/load_state store
@@ -167,6 +200,19 @@ class FluidSolver {
   std::vector<Real> density_;  // PBD density of the fluid points after the last step
   std::array<double, static_cast<int>(Phase::count)> phase_times_{};
   StepState<Dim, Real, B> state_;
+
+  struct Body {
+    std::string name;
+    std::vector<Index> patches;
+    MotionLaw<Dim> law;
+    BodyMotion<Dim, double> now, next;  // at time_ and at the end of the step being taken
+    BodyLoads<Dim> loads;
+  };
+  std::vector<Body> bodies_;
+  std::vector<Index> body_of_patch_;                       // -1: a fixed patch
+  std::vector<BodyMotion<Dim, Real>> wall_motion_;          // per patch: the motion its boundary points get
+  std::vector<RigidTransform<Dim, Real>> previous_pose_;    // per patch: its transform at the step's start
+  std::vector<RigidTransform<Dim, Real>> placement_;        // per patch: its transform in the case (t = 0, at rest)
 };
 
 }  // namespace gw

@@ -1,0 +1,191 @@
+"""Moving bodies (thesis §2.8): the laws a case gives them, and ``Simulation.bodies[NAME]``.
+
+A body is one or more solid patches that move together (the case's ``body`` field; a patch with a
+motion and no ``body`` is a body of its own name). Its motion comes from the case (appendix J
+``velocity`` and ``oscillation``, an ``angular_velocity`` table, a ``motion`` table from a CSV
+file; greenwater/solver/prescribed_motion.hpp evaluates them in C++) or from Python::
+
+    sim = gw.Simulation.from_file("cases/sloshing_kishiev_2d/case.json")
+    tank = sim.bodies["tank"]
+    tank.position, tank.angle, tank.velocity, tank.force, tank.moment   # now / the last step's load
+    tank.set_motion(lambda t: {"centre": [0.3 + 0.05 * math.sin(t), 0.15],
+                               "velocity": [0.05 * math.cos(t), 0.0],
+                               "acceleration": [-0.05 * math.sin(t), 0.0]})
+
+A Python law is called once per step with the time the step ends at and returns a dict: "centre"
+(the reference point in the world), "rotation" (2D: angle in radians; 3D: a 3 x 3 matrix),
+"velocity", "acceleration", "angular_velocity", "angular_acceleration" (missing ones: zero, the
+centre its t = 0 place). ``acceleration_law(a, ...)`` makes one from an acceleration alone.
+
+Loads: the fluid's force on the body and its moment about the centre of gravity, summed over the
+body's boundary points, each standing for spacing^(d-1) of wall: pressure p n plus the viscous
+shear of the no-slip wall (bodies.cpp). ``body_NAME.csv`` holds them per step (``BODY_COLUMNS``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from greenwater import _core
+
+__all__ = ["Body", "BODY_COLUMNS", "prescribed_motion", "acceleration_law"]
+
+#: Columns of body_NAME.csv: centre of gravity, orientation, velocities, the fluid's force on the
+#: body and its moment about the centre of gravity (SI units, angles in radians).
+BODY_COLUMNS = {
+    2: ["time", "x", "y", "angle", "u", "v", "omega", "Fx", "Fy", "Mz"],
+    3: ["time", "x", "y", "z", "qw", "qx", "qy", "qz", "u", "v", "w", "ox", "oy", "oz", "Fx", "Fy", "Fz", "Mx", "My",
+        "Mz"],
+}
+
+
+def default_centre(patches) -> np.ndarray:
+    """The centre of the bounding box of the body's patches' vertices (world, t = 0)."""
+    from greenwater.geometry import patch_arrays, rotation_matrix
+
+    lo, hi = None, None
+    for spec, d in patches:
+        v, _ = patch_arrays(spec, d)
+        v = v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float)
+        lo = v.min(axis=0) if lo is None else np.minimum(lo, v.min(axis=0))
+        hi = v.max(axis=0) if hi is None else np.maximum(hi, v.max(axis=0))
+    return 0.5 * (lo + hi)
+
+
+def prescribed_motion(d: int, body: dict, centre):
+    """The core law (_core.PrescribedMotion{d}) of a validated case body (case["bodies"][NAME])."""
+    law = getattr(_core, f"PrescribedMotion{d}")(np.asarray(centre, float).tolist())
+    if body.get("velocity"):
+        t = [r[0] for r in body["velocity"]]
+        law.set_velocity_table(t, np.asarray([r[1] for r in body["velocity"]], float).reshape(-1, d))
+    if body.get("angular_velocity"):
+        t = [r[0] for r in body["angular_velocity"]]
+        w = np.asarray([r[1] for r in body["angular_velocity"]], float)
+        law.set_angular_velocity_table(t, w if d == 2 else w.reshape(-1, 3))
+    osc = body.get("oscillation")
+    if osc:
+        axis = np.radians(np.asarray(osc["axis"], float))  # appendix J: the axis's magnitude in degrees
+        law.set_oscillation(list(map(float, osc["direction"])), float(axis) if d == 2 else axis.tolist(),
+                            float(osc["period"]), float(osc["damping"]))
+    table = body.get("motion")
+    if table:
+        t = np.asarray(table["time"], float)
+        disp = np.asarray(table["displacement"], float).reshape(-1, d)
+        ang = np.asarray(table["angle"], float).reshape(len(t), -1)
+        # relative to the table's values at t = 0: the patches' coordinates are the body at t = 0
+        disp = disp - np.array([np.interp(0.0, t, disp[:, k]) for k in range(d)])
+        ang = ang - np.array([np.interp(0.0, t, ang[:, k]) for k in range(ang.shape[1])])
+        law.set_motion_table(t.tolist(), disp, ang[:, 0] if d == 2 else ang)
+    return law
+
+
+def acceleration_law(acceleration, centre, velocity0=None, dt: float = 1e-4):
+    """A Python law from a translational acceleration a(t) (a callable giving a d-vector): velocity
+    and displacement integrated from t = 0 with the trapezoidal rule on a grid of ``dt`` (cached,
+    so each step adds only the new interval), e.g. the sudden stop of §5.5.1:
+    ``acceleration_law(lambda t: [0.68 * t ** -0.11 if 0 < t < 1.98 else 0.0, 0.0], centre)``."""
+    centre = np.asarray(centre, float)
+    d = len(centre)
+    cache = {"t": [0.0], "u": [np.zeros(d) if velocity0 is None else np.asarray(velocity0, float)], "x": [np.zeros(d)]}
+
+    def acc(t):
+        return np.asarray(acceleration(t), float).reshape(d)
+
+    def advance(to):
+        t, u, x = cache["t"], cache["u"], cache["x"]
+        while t[-1] < to - 1e-15:
+            t0 = t[-1]
+            t1 = min(t0 + dt, to) if to - t0 < dt else t0 + dt
+            a0, a1 = acc(max(t0, 1e-12)), acc(t1)
+            u1 = u[-1] + 0.5 * (t1 - t0) * (a0 + a1)
+            x1 = x[-1] + 0.5 * (t1 - t0) * (u[-1] + u1)
+            t.append(t1)
+            u.append(u1)
+            x.append(x1)
+
+    def law(t):
+        advance(t)
+        ts = cache["t"]
+        k = int(np.searchsorted(ts, t, side="right")) - 1
+        k = min(max(k, 0), len(ts) - 1)
+        u = cache["u"][k]
+        x = cache["x"][k] + u * (t - ts[k])
+        return {"centre": (centre + x).tolist(), "velocity": u.tolist(), "acceleration": acc(max(t, 1e-12)).tolist()}
+
+    return law
+
+
+class Body:
+    """One rigid body of a Simulation (``sim.bodies[NAME]``): its motion now and the fluid's load
+    on it in the last step. Read-only views of the solver's state; ``set_motion`` replaces its law."""
+
+    def __init__(self, sim, index: int, name: str, patches: list, centre0):
+        self._sim, self.index, self.name, self.patches = sim, index, name, list(patches)
+        self.centre0 = np.asarray(centre0, float)
+
+    @property
+    def state(self) -> dict:
+        """Everything at once: centre, rotation, angle (2D) / quaternion (3D), velocity,
+        acceleration, angular_velocity, angular_acceleration, force, pressure_force, moment,
+        wetted_area."""
+        return self._sim._solver.body_state(self.index)
+
+    @property
+    def position(self) -> np.ndarray:
+        """Centre of gravity in the world, m."""
+        return np.asarray(self.state["centre"])
+
+    @property
+    def angle(self) -> float:
+        """2D: rotation from t = 0 about z, radians."""
+        return float(self.state["angle"])
+
+    @property
+    def orientation(self):
+        """2D: the angle (rad); 3D: the quaternion [w, x, y, z]."""
+        s = self.state
+        return float(s["angle"]) if self._sim.dimensions == 2 else np.asarray(s["quaternion"])
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return np.asarray(self.state["velocity"])
+
+    @property
+    def angular_velocity(self):
+        w = self.state["angular_velocity"]
+        return float(w) if self._sim.dimensions == 2 else np.asarray(w)
+
+    @property
+    def force(self) -> np.ndarray:
+        """The fluid's force on the body in the last step, N (N/m in 2D)."""
+        return np.asarray(self.state["force"])
+
+    @property
+    def moment(self):
+        """Its moment about the centre of gravity, N m (N m/m in 2D)."""
+        m = self.state["moment"]
+        return float(m) if self._sim.dimensions == 2 else np.asarray(m)
+
+    def to_world(self, points0) -> np.ndarray:
+        """Points given at t = 0 (world coordinates then) where the body has carried them now."""
+        s = self.state
+        p = np.asarray(points0, float).reshape(-1, self._sim.dimensions)
+        R = np.asarray(s["rotation"])
+        return (p - self.centre0) @ R.T + np.asarray(s["centre"])
+
+    def set_motion(self, law) -> None:
+        """Replaces the body's law from the next step: a callable t -> dict (module docstring) or a
+        _core.PrescribedMotion; the per-step callback may call it to drive the body from outside."""
+        self._sim._solver.set_body_law(self.index, law, self.centre0.tolist())
+
+    def row(self, time: float) -> list:
+        """Its line of body_NAME.csv (BODY_COLUMNS)."""
+        s = self.state
+        c, u = list(s["centre"]), list(s["velocity"])
+        if self._sim.dimensions == 2:
+            return [time, *c, float(s["angle"]), *u, float(s["angular_velocity"]), *list(s["force"]),
+                    float(s["moment"])]
+        return [time, *c, *s["quaternion"], *u, *s["angular_velocity"], *list(s["force"]), *s["moment"]]
+
+    def __repr__(self):
+        return f"Body({self.name!r}, patches={self.patches}, position={self.position.tolist()})"
