@@ -92,8 +92,11 @@ def test_solver_benchmark_report(tmp_path):
     out = tmp_path / "bench.json"
     assert solver.main(["--sizes", "800", "--steps", "3", "--repeats", "1", "--no-3d", "--output", str(out)]) == 0
     rows = json.loads(out.read_text())["rows"]
-    assert len(rows) == 1 and rows[0]["points"] > 0 and rows[0]["point_steps_per_second"] > 0
+    # the fixed tank, then the same dam break in a swaying tank (its bodies phase timed)
+    assert [r["moving_tank"] for r in rows] == [False, True]
+    assert rows[0]["points"] > 0 and rows[0]["point_steps_per_second"] > 0 and rows[1]["speedup"] > 0
     assert abs(sum(rows[0]["phase_share"].values()) - 1) < 1e-9
+    assert rows[0]["phase_share"]["bodies"] == 0 and rows[1]["phase_share"]["bodies"] > 0
 
 
 def test_solver_benchmark_compares_preconditioners(tmp_path, capsys):
@@ -101,7 +104,7 @@ def test_solver_benchmark_compares_preconditioners(tmp_path, capsys):
 
     out = tmp_path / "bench.json"
     assert solver.main(["--sizes", "3000", "--steps", "2", "--repeats", "1", "--no-3d", "--output", str(out),
-                        "--preconditioners", "jacobi", "amg"]) == 0
+                        "--preconditioners", "jacobi", "amg", "--no-moving-tank"]) == 0
     rows = json.loads(out.read_text())["rows"]
     assert [r["preconditioner"] for r in rows] == ["jacobi", "amg"]
     assert rows[0]["speedup"] == 1.0 and rows[1]["speedup"] > 0
@@ -115,7 +118,7 @@ def test_solver_benchmark_compares_sound_speeds(tmp_path):
 
     out = tmp_path / "bench.json"
     assert solver.main(["--sizes", "800", "--steps", "3", "--repeats", "1", "--no-3d", "--output", str(out),
-                        "--sound-speeds", "0", "auto"]) == 0
+                        "--sound-speeds", "0", "auto", "--no-moving-tank"]) == 0
     rows = json.loads(out.read_text())["rows"]
     assert [r["sound_speed"] for r in rows] == [0.0, "auto"]
     assert rows[0]["speedup"] == 1.0 and rows[1]["speedup"] > 0

@@ -194,3 +194,15 @@ def test_events_of_separate_pulses():
     # the integral over the event: the triangle's area less its tails below the threshold
     assert ev[0]["impulse"] == pytest.approx(1000 * 0.01 * (1 - 0.2 ** 2), rel=0.005)
     assert events(t, p, threshold=800.0)[0]["peak"] == pytest.approx(1000.0) and len(events(t, p, threshold=800.0)) == 1
+
+
+def test_kishiev_sloshing_runs_at_a_coarse_spacing(tmp_path):
+    # greenwater validate sloshing --quick: H = 120 mm at 10 mm for three periods (the full case at
+    # 5 mm is in cases/kishiev_sloshing_2d/README.md)
+    from greenwater.validation.cases import sloshing
+
+    (rec,) = sloshing(tmp_path, spacing=0.01, until={"case_h120.json": 4.5}, files=("case_h120.json",))
+    assert rec["stopped"] is None and rec["periods_averaged"] >= 1
+    assert abs(rec["impulse_deviation"]) < 0.5  # 636 against 479 Pa s measured at this spacing
+    assert rec["volume_drift_max"] < 0.05
+    assert (tmp_path / "kishiev_sloshing_pressure.png").exists()

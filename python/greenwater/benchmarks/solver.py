@@ -3,14 +3,16 @@ breakdown of the step (thesis §4.1), for the 2D dam break at about 5k, 20k and 
 Lobovsky case.
 
     greenwater bench solver [--sizes 5000 20000 80000] [--steps 30] [--repeats 3] [--no-3d]
-                            [--preconditioners jacobi amg] [--sound-speeds 0 auto]
+                            [--preconditioners jacobi amg] [--sound-speeds 0 auto] [--no-moving-tank]
 
 Each configuration is run from its initial fill for `--steps` steps after 5 warm-up steps (the first
 steps of a dam break, the flow already moving), `--repeats` times from scratch; the figures are
 medians. Fixed inputs (no randomness), so runs are reproducible; thread count as set (OMP_NUM_THREADS).
 With several preconditioners (or divergence_damping.sound_speed values) each configuration runs
 with each, interleaved repeat by repeat, and the speed-up over the first is printed (same machine,
-same run).
+same run). The 2D dam break also runs with its tank swaying (an oscillation of 20 mm amplitude and
+1 s period, moving bodies: cpp/src/solver/bodies.cpp), interleaved with the fixed tank; its ratio of
+point-steps per second to the fixed tank's is printed (the moving geometry's cost).
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ def main(argv=None) -> int:
                    help="pressure_solver.preconditioner values to compare (default: the case's)")
     p.add_argument("--sound-speeds", nargs="+", default=None,
                    help="divergence_damping.sound_speed values to compare: m/s, 0 (incompressible) or auto")
+    p.add_argument("--no-moving-tank", action="store_true", help="skip the swaying-tank row of the 2D dam break")
     p.add_argument("--output", default="results/bench_solver.json")
     a = p.parse_args(argv)
     rows = []
@@ -72,13 +75,16 @@ def main(argv=None) -> int:
         configs.append(("Lobovsky 3D", c))
     print(f"threads: {gw.num_threads()}; {a.steps} steps after 5 warm-up, median of {a.repeats}")
     sound = [None] if not a.sound_speeds else [x if x == "auto" else float(x) for x in a.sound_speeds]
-    pcs = [(pc, c_s) for pc in (a.preconditioners or [None]) for c_s in sound]
+    pcs = [(pc, c_s, False) for pc in (a.preconditioners or [None]) for c_s in sound]
     print(f"{'case':16s} {'precond.':>8s} {'c_S':>5s} {'points':>8s} {'Mpt-steps/s':>12s} {'wall s/sim s':>13s} {'its':>5s}  "
           "phases (share of the step)")
     for label, c in configs:
         variants = []
-        for pc, c_s in pcs:
+        motions = pcs + ([(pcs[0][0], pcs[0][1], True)] if label.startswith("dam break") and not a.no_moving_tank else [])
+        for pc, c_s, moving in motions:
             v = copy.deepcopy(c)
+            if moving:  # the same dam break in a swaying tank
+                v["patches"]["tank"]["oscillation"] = {"period": 1.0, "direction": [0.02, 0.0]}
             if pc is not None:
                 v.setdefault("pressure_solver", {})["preconditioner"] = pc
             if c_s is not None:
@@ -89,11 +95,11 @@ def main(argv=None) -> int:
             for k, v in enumerate(variants):
                 runs[k].append(_measure(v, a.steps))
         first = None
-        for (pc, c_s), rs in zip(pcs, runs):
+        for (pc, c_s, moving), rs in zip(motions, runs):
             med = lambda key: statistics.median(r[key] for r in rs)  # noqa: E731
             phases = {k: statistics.median(r["phases"][k] for r in rs) for k in rs[0]["phases"]}
             total = sum(phases.values()) or 1.0
-            row = {"case": label, "preconditioner": pc or c.get("pressure_solver", {}).get("preconditioner", "auto"),
+            row = {"case": label + (", swaying tank" if moving else ""), "moving_tank": moving, "preconditioner": pc or c.get("pressure_solver", {}).get("preconditioner", "auto"),
                    "sound_speed": c_s if c_s is not None else c.get("divergence_damping", {}).get("sound_speed", "auto"),
                    "spacing": c["resolution"]["spacing"], "points": rs[0]["points"],
                    "point_steps_per_second": med("point_steps_per_second"),
@@ -104,8 +110,8 @@ def main(argv=None) -> int:
             rows.append(row)
             share = ", ".join(f"{k} {100 * v:.0f}%" for k, v in
                               sorted(row["phase_share"].items(), key=lambda kv: -kv[1]) if v >= 0.01)
-            ratio = f" (x{row['speedup']:.2f})" if len(pcs) > 1 and row is not first else ""
-            print(f"{label:16s} {row['preconditioner']:>8s} {str(row['sound_speed']):>5s} {row['points']:8d} "
+            ratio = f" (x{row['speedup']:.2f})" if len(motions) > 1 and row is not first else ""
+            print(f"{row['case']:16s} {row['preconditioner']:>8s} {str(row['sound_speed']):>5s} {row['points']:8d} "
                   f"{row['point_steps_per_second'] / 1e6:12.3f} {row['wall_s_per_simulated_s']:13.1f} "
                   f"{row['iterations']:5.0f}  {share}{ratio}", flush=True)
     out = Path(a.output)

@@ -1,7 +1,7 @@
 """The validation cases of the flow solver (issue 4), each ending with its comparison chart and one
 line of figures (error against the reference, wall time, points, steps, point-steps per second).
 
-    greenwater validate still_water|dam_break|lobovsky|cavity|determinism|all [--quick] [--output DIR]
+    greenwater validate still_water|dam_break|lobovsky|cavity|sloshing|determinism|all [--quick] [--output DIR]
 
 ``--quick`` runs the coarse versions the default test suite also runs; without it, the documented
 resolutions (minutes to tens of minutes on 2 cores). Case files live in ``cases/``; the functions
@@ -310,6 +310,68 @@ def cavity(out: Path, resolutions=(50, 100), until: float = 30.0) -> list:
     return records
 
 
+# ---- sway sloshing, Kishiev et al. ---------------------------------------------------------------------------
+#: Thesis table 5.2: the average pressure impulse per period at the left-wall sensor, experiment, Pa s
+KISHIEV_IMPULSE = {"case.json": ("H=250mm T=1.0s", 257.2), "case_h120.json": ("H=120mm T=1.5s", 479.0)}
+
+
+def sloshing(out: Path, spacing: float = 0.005, until: dict | None = None, files=tuple(KISHIEV_IMPULSE)) -> list:
+    """Sway sloshing in the 600 x 300 mm tank of Kishiev et al. (thesis §5.5.2), the tank moved as
+    eta = A sin(2 pi t / T): the average pressure impulse per period at the sensor after the case's
+    statistics.start (greenwater.statistics) against table 5.2, and the sensor's pressure as a chart.
+    ``until``: end time per case file (default: the case's end_time)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from greenwater.statistics import impulse_per_period
+
+    records, curves = [], []
+    for file in files:
+        label, experiment = KISHIEV_IMPULSE[file]
+        with open(_repo() / "cases" / "kishiev_sloshing_2d" / file, encoding="utf-8") as f:
+            case = json.load(f)
+        case["resolution"]["spacing"] = spacing
+        end = (until or {}).get(file, case["end_time"])
+        tag = f"kishiev_{label.split()[0].replace('=', '').lower()}_{1000 * spacing:g}mm"
+        sim = _simulation(case, tag)
+        t0 = time.perf_counter()
+        stopped = None
+        try:
+            sim.run(until=end, output=out / tag, progress=False)
+        except RuntimeError as e:  # report what was reached
+            stopped = str(e)
+            print(f"Kishiev {label}: {e}", flush=True)
+        wall = time.perf_counter() - t0
+        t, p = sim.probes["time"], sim.probes["tank.p0"]
+        period = sim.motion_period()
+        start = min(case["statistics"]["start"], max(0.0, sim.time - period))
+        stats = impulse_per_period(t, p, period, start)
+        mean = stats["mean"]
+        rec = {"impulse_per_period_Pa_s": mean, "impulse_experiment_Pa_s": experiment,
+               "impulse_deviation": None if mean is None else mean / experiment - 1,
+               "periods_averaged": stats["periods"], "impulse_std_Pa_s": stats["std"], "statistics_start_s": start,
+               "volume_drift_max": float(np.max(np.abs(np.asarray(sim.log["volume"]) / sim.initial_volume - 1)))
+               if sim.log["volume"] else 0.0, "stopped": stopped, "time_reached_s": sim.time}
+        records.append(_figures(f"Kishiev sloshing {label} Δ={1000 * spacing:g}mm", sim, wall, **rec))
+        curves.append((label, t, p, mean, experiment, stopped))
+    fig, axes = plt.subplots(len(curves), 1, figsize=(8, 2.8 * len(curves)), squeeze=False)
+    for ax, (label, t, p, mean, experiment, stopped) in zip(axes[:, 0], curves):
+        ax.plot(t, p, lw=0.6, color="C0", label=f"greenwater Δ = {1000 * spacing:g} mm")
+        ax.axhline(0, color="0.6", lw=0.5)
+        got = "–" if mean is None else f"{mean:.0f}"
+        ax.set_title(f"Kishiev et al., {label}: impulse per period {got} Pa s, experiment {experiment} Pa s"
+                     + (" (run stopped early)" if stopped else ""), fontsize=9)
+        ax.set_ylabel("sensor pressure [Pa]")
+        ax.legend(fontsize=8, loc="upper right")
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.tight_layout()
+    fig.savefig(out / "kishiev_sloshing_pressure.png", dpi=120)
+    plt.close(fig)
+    return records
+
+
 # ---- determinism -------------------------------------------------------------------------------------------
 def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None, ratio: int = 20) -> dict:
     """The 2D dam break (a/Δ = ``ratio``) run twice with 2 threads and once with 1: identical probes and
@@ -339,7 +401,8 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
     return rec
 
 
-_CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "determinism": None}
+_CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
+          "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -371,6 +434,11 @@ def main(argv=None) -> int:
                 records += lobovsky_resolutions(out, 3, (0.02, 0.01), until=0.6)
         elif name == "cavity":
             records += cavity(out, resolutions=(20,) if a.quick else (50, 100), until=5.0 if a.quick else 30.0)
+        elif name == "sloshing":
+            if a.quick:  # H = 120 mm only, at 10 mm for three periods
+                records += sloshing(out, spacing=0.01, until={"case_h120.json": 4.5}, files=("case_h120.json",))
+            else:
+                records += sloshing(out)
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:
