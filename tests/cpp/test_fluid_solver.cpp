@@ -6,6 +6,7 @@
 #include "greenwater/flood_fill.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
 #include "greenwater/solver/position_based_dynamics.hpp"
+#include "greenwater/solver/prescribed_motion.hpp"
 
 namespace gw {
 namespace {
@@ -256,6 +257,48 @@ TEST(FluidSolver, BadSettingsNameTheSetting) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("SolverSettings.spacing"), std::string::npos);
   }
+}
+
+// A tank moved at a constant speed with its water started at that speed (Galilean invariance):
+// the water stays at rest relative to the tank, the load on the tank is the water's weight, and
+// the tank is where its law puts it (bodies.cpp, docs/decisions/018-moving-walls-in-the-step.md).
+TEST(FluidSolver, ATankTranslatingWithItsWaterCarriesIt) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  SolverSettings s;
+  s.spacing = d;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2(0.4, 0.0));
+  PrescribedMotion<2> law(V2(0.5, 0.5));
+  law.set_velocity_table({0.0}, {V2(0.4, 0.0)});
+  EXPECT_EQ(solver.add_body("tank", {0}, law), 0);
+  EXPECT_THROW(solver.add_body("again", {0}, law), std::invalid_argument);  // a patch moves with one body
+  while (solver.time() < 0.3) solver.step();
+  const BodyState<2> b = solver.body_state(0);
+  EXPECT_NEAR(b.motion.centre.x(), 0.5 + 0.4 * solver.time(), 1e-12);
+  double dev = 0;
+  for (Index i = 0; i < solver.fluid_size(); ++i) dev = std::max(dev, (solver.cloud().velocity[i] - V2(0.4, 0.0)).norm());
+  EXPECT_LT(dev, 5e-3);
+  const double weight = 1000 * 9.81 * 0.5 * 1.0;
+  EXPECT_NEAR(b.loads.force.y() / -weight, 1.0, 0.01);
+  EXPECT_LT(std::abs(b.loads.force.x()), 0.01 * weight);
+}
+
+TEST(PrescribedMotion, OscillationAboutTheCentreOfGravity) {
+  PrescribedMotion<2> law(V2(1.0, 2.0));
+  law.set_oscillation(V2(0.1, 0.0), 0.2, 2.0, 0.0);  // 0.2 rad amplitude
+  const auto m = law(0.5);  // a quarter period: the largest displacement and angle, at rest
+  EXPECT_NEAR(m.centre.x(), 1.1, 1e-14);
+  EXPECT_NEAR(m.velocity.norm(), 0.0, 1e-14);
+  EXPECT_NEAR(m.angular_velocity, 0.0, 1e-14);
+  // the centre of gravity maps onto its displaced self; a point 1 m above it turns by 0.2 rad
+  EXPECT_NEAR((m.pose.to_world(V2(1.0, 2.0)) - m.centre).norm(), 0.0, 1e-14);
+  const V2 top = m.pose.to_world(V2(1.0, 3.0)) - m.centre;
+  EXPECT_NEAR(std::atan2(-top.x(), top.y()), 0.2, 1e-14);
+  // (2.55) at that instant: alpha x r only (omega = 0), alpha = -(2 pi / T)^2 0.2
+  const double alpha = -std::pow(2 * M_PI / 2.0, 2) * 0.2;
+  EXPECT_NEAR(m.angular_acceleration, alpha, 1e-12);
+  const V2 a = m.point_acceleration(m.centre + V2(0.0, 1.0));
+  EXPECT_NEAR(a.x(), -alpha - std::pow(2 * M_PI / 2.0, 2) * 0.1, 1e-12);
 }
 
 }  // namespace

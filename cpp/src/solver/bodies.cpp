@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Geometry>
+
 #include "greenwater/solver/fluid_solver.hpp"
 #include "../instantiation_backend.hpp"
 

@@ -338,8 +338,17 @@ def sloshing(out: Path, spacing: float = 0.005, until: dict | None = None, files
         sim = _simulation(case, tag)
         t0 = time.perf_counter()
         stopped = None
+        # a blown-up run crawls on with ever shorter steps: stop it once a point is faster than
+        # ten times the free-fall speed over the tank's height (2.4 m/s)
+        limit = 10 * math.sqrt(2 * G * 0.3)
+
+        def guard(s, row):
+            if row["max_speed"] > limit:
+                raise RuntimeError(f"unstable: a point at {row['max_speed']:.1f} m/s at t = {s.time:.3f} s "
+                                   f"(over {limit:.0f} m/s)")
+
         try:
-            sim.run(until=end, output=out / tag, progress=False)
+            sim.run(until=end, output=out / tag, progress=False, callback=guard)
         except RuntimeError as e:  # report what was reached
             stopped = str(e)
             print(f"Kishiev {label}: {e}", flush=True)

@@ -9,8 +9,6 @@
 
 #include <functional>
 
-#include <Eigen/Geometry>
-
 #include "greenwater/rigid_transform.hpp"
 #include "greenwater/types.hpp"
 
@@ -23,7 +21,8 @@ GW_HOST_DEVICE inline Vec<2, Real> angular_cross(Real w, const Vec<2, Real>& r) 
 }
 template <class Real>
 GW_HOST_DEVICE inline Vec<3, Real> angular_cross(const Vec<3, Real>& w, const Vec<3, Real>& r) {
-  return w.cross(r);
+  // written out: the kernels that call it also compile for the device
+  return Vec<3, Real>(w[1] * r[2] - w[2] * r[1], w[2] * r[0] - w[0] * r[2], w[0] * r[1] - w[1] * r[0]);
 }
 template <class Real>
 GW_HOST_DEVICE inline Real zero_curl(Real*) { return Real(0); }
