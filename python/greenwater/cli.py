@@ -46,6 +46,12 @@ def _run(command: str, argv: list[str]) -> int:
 def main(argv: list[str] | None = None) -> int:
     """The command line; a failure that is not the user's (a bug) prints one line saying so, and its
     traceback only with GREENWATER_DEBUG=1."""
+    import warnings
+
+    def show(message, category, filename, lineno, file=None, line=None):  # one line, no source
+        print(f"greenwater: warning: {message}", file=sys.stderr)
+
+    previous, warnings.showwarning = warnings.showwarning, show
     try:
         return _main(argv)
     except KeyboardInterrupt:
@@ -57,6 +63,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"greenwater: internal error ({type(e).__name__}: {e}); please report it with the case file "
               "(GREENWATER_DEBUG=1 shows the traceback)", file=sys.stderr)
         return 3
+    finally:
+        warnings.showwarning = previous
 
 
 def _main(argv: list[str] | None = None) -> int:

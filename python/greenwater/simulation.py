@@ -342,7 +342,7 @@ class Simulation:
         tiny = 1e-5 * math.sqrt(self.spacing / g) if g > 1e-9 else 1e-5 * self.spacing
         stop = _StopSignals() if every else None
         try:
-            while self.time < end - 1e-12 and (max_steps is None or self.steps - start_steps < max_steps):
+            while not self._arrived(end) and (max_steps is None or self.steps - start_steps < max_steps):
                 before = self._solver.save_state() if every else None  # for a step that fails midway
                 try:
                     row = self.step(max(end - self.time, 1e-9))
@@ -377,7 +377,7 @@ class Simulation:
                 if stop is not None and stop.received:
                     self.checkpoint(writer, loop)
                     raise KeyboardInterrupt(f"{stop.received} received: checkpoint written at t = {self.time:.4f} s")
-            self.finished = self.time >= end - 1e-12
+            self.finished = self._arrived(end)
         except BaseException as e:  # keep what was written, say why it stopped, then re-raise
             error = e
             raise
@@ -394,6 +394,13 @@ class Simulation:
                 writer.close()
             self.last_summary = summary
         return summary
+
+    def _arrived(self, end: float) -> bool:
+        """At ``end``: within 1e-4 of the last step of it. A last step shortened to land on ``end``
+        can stop short by the rounding of a single-precision step (4.5e-10 s of 0.02 s), and a step
+        of that size would divide the pressure sources by it."""
+        last = self.log["dt"][-1] if self.log["dt"] else 0.0
+        return self.time >= end - max(1e-12, 1e-4 * last)
 
     # ---- checkpoints ------------------------------------------------------------------------------------
     def checkpoint(self, writer, loop: dict | None = None, solver_state: bytes | None = None) -> str:

@@ -206,3 +206,21 @@ def test_kishiev_sloshing_runs_at_a_coarse_spacing(tmp_path):
     assert abs(rec["impulse_deviation"]) < 0.5  # 636 against 479 Pa s measured at this spacing
     assert rec["volume_drift_max"] < 0.05
     assert (tmp_path / "kishiev_sloshing_pressure.png").exists()
+
+
+def test_the_appendix_j_file_runs_unchanged_on_the_cpu(tmp_path, capsys):
+    # cases/lng_tank_2d/case.json: the thesis's example input with an end time; "device": "gpu"
+    # gives a one-line warning and the run goes on on the CPU
+    from pathlib import Path
+
+    from greenwater.cli import main
+
+    case = Path(__file__).resolve().parents[2] / "cases" / "lng_tank_2d" / "case.json"
+    assert main(["run", str(case), "--until", "0.02", "--output", str(tmp_path), "--no-progress"]) == 0
+    err = capsys.readouterr().err
+    assert 'greenwater: warning: device "gpu": the flow solver runs on the CPU' in err
+    assert "UserWarning" not in err
+    with open(tmp_path / "probes.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert rows[0] == ["time", "tank.p0"] and float(rows[-1][1]) > 0
+    assert (tmp_path / "body_tank.csv").exists()
