@@ -224,3 +224,15 @@ def test_the_appendix_j_file_runs_unchanged_on_the_cpu(tmp_path, capsys):
         rows = list(csv.reader(f))
     assert rows[0] == ["time", "tank.p0"] and float(rows[-1][1]) > 0
     assert (tmp_path / "body_tank.csv").exists()
+
+
+def test_sudden_stop_runs_at_a_coarse_spacing(tmp_path):
+    # greenwater validate sudden_stop --quick: the container accelerated, stopped at 1.98 s; the
+    # surge after the stop runs up the front wall (the roof is at 175 mm)
+    from greenwater.validation.cases import sudden_stop
+
+    rec = sudden_stop(tmp_path, spacing=0.01)
+    assert rec["stopped"] is None and rec["snapshots"] == 7
+    assert 0.12 < rec["runup_front_wall_m"] <= 0.175 + 1e-9
+    assert rec["volume_drift_max"] < 0.08
+    assert (tmp_path / "sudden_stop_snapshots.png").exists()

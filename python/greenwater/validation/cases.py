@@ -1,7 +1,8 @@
 """The validation cases of the flow solver (issue 4), each ending with its comparison chart and one
 line of figures (error against the reference, wall time, points, steps, point-steps per second).
 
-    greenwater validate still_water|dam_break|lobovsky|cavity|sloshing|determinism|all [--quick] [--output DIR]
+    greenwater validate still_water|dam_break|lobovsky|cavity|sloshing|sudden_stop|determinism|all [--quick]
+        [--output DIR]
 
 ``--quick`` runs the coarse versions the default test suite also runs; without it, the documented
 resolutions (minutes to tens of minutes on 2 cores). Case files live in ``cases/``; the functions
@@ -381,6 +382,62 @@ def sloshing(out: Path, spacing: float = 0.005, until: dict | None = None, files
     return records
 
 
+# ---- sudden stop, Khezzar et al. ---------------------------------------------------------------------------
+SUDDEN_STOP_TIMES = (1.34, 1.68, 1.94, 2.04, 2.17, 2.44, 2.97)  # s: the snapshots of thesis §5.5.1
+
+
+def sudden_stop(out: Path, spacing: float = 0.005, times=SUDDEN_STOP_TIMES) -> dict:
+    """The container of Khezzar et al. (thesis §5.5.1) accelerated and then stopped: the free
+    surface at the thesis's snapshot times in the container's frame, as one image
+    (sudden_stop_snapshots.png), the run-up on the front wall after the stop and the volume drift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    case = load("sudden_stop_2d")
+    case["resolution"]["spacing"] = spacing
+    tag = f"sudden_stop_{1000 * spacing:g}mm"
+    sim = _simulation(case, tag)
+    body = sim.bodies["container"]
+    shots, runup, stopped = [], 0.0, None
+    t0 = time.perf_counter()
+
+    def watch(s, row):
+        nonlocal runup
+        if s.time > 1.98:  # the run-up on the front wall (the last 2 spacings), container frame
+            x = s.positions - (body.position - body.centre0)
+            near = x[:, 0] > 0.55 - 2 * spacing
+            if near.any():
+                runup = max(runup, float(x[near, 1].max()))
+
+    try:
+        for k, t in enumerate(times):
+            sim.run(until=t, output=out / tag, progress=False, callback=watch)
+            shots.append((t, sim.positions - (body.position - body.centre0)))
+    except RuntimeError as e:
+        stopped = str(e)
+        print(f"sudden stop: {e}", flush=True)
+    wall = time.perf_counter() - t0
+    fig, axes = plt.subplots(len(times), 1, figsize=(6.4, 1.25 * len(times) + 0.6), sharex=True)
+    for ax, (t, x) in zip(axes, shots):
+        ax.plot([0, 0.55, 0.55, 0, 0], [0, 0, 0.175, 0.175, 0], color="k", lw=0.8)
+        ax.scatter(x[:, 0], x[:, 1], s=0.6, color="C0", lw=0)
+        ax.set_aspect("equal")
+        ax.set_ylim(-0.01, 0.185)
+        ax.text(0.01, 0.15, f"t = {t:.2f} s", fontsize=8)
+        ax.set_yticks([])
+    axes[-1].set_xlabel("x in the container [m]")
+    fig.suptitle(f"Sudden stop (Khezzar et al.), greenwater Δ = {1000 * spacing:g} mm; stopped at t = 1.98 s", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "sudden_stop_snapshots.png", dpi=130)
+    plt.close(fig)
+    vol = np.asarray(sim.log["volume"], float)
+    return _figures(f"sudden stop Δ={1000 * spacing:g}mm", sim, wall, runup_front_wall_m=runup,
+                    volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
+                    snapshots=len(shots), stopped=stopped, time_reached_s=sim.time)
+
+
 # ---- determinism -------------------------------------------------------------------------------------------
 def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None, ratio: int = 20) -> dict:
     """The 2D dam break (a/Δ = ``ratio``) run twice with 2 threads and once with 1: identical probes and
@@ -411,7 +468,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
-          "determinism": None}
+          "sudden_stop": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -448,6 +505,8 @@ def main(argv=None) -> int:
                 records += sloshing(out, spacing=0.01, until={"case_h120.json": 4.5}, files=("case_h120.json",))
             else:
                 records += sloshing(out)
+        elif name == "sudden_stop":
+            records.append(sudden_stop(out, spacing=0.01 if a.quick else 0.005))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:
