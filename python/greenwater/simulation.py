@@ -255,6 +255,15 @@ class Simulation:
     def fluid_volume(self) -> float:
         return self._solver.fluid_volume()
 
+    def set_body_force(self, f) -> None:
+        """Replaces the body force per unit mass (gravity, m/s^2) from the next step on: a rigid
+        tank solved in its own frame takes g - a_tank(t), set from the per-step callback
+        (research/tank_frame.py compares that form with the moving walls)."""
+        f = np.asarray(f, float).reshape(-1)
+        if f.shape != (self.dimensions,) or not np.all(np.isfinite(f)):
+            raise ValueError(f"set_body_force: expected {self.dimensions} finite components, got {f.tolist()}")
+        self._solver.set_gravity(f.astype(self.dtype))
+
     def probe_points(self) -> np.ndarray:
         """Where the pressure probes are now: fixed ones where the case puts them, those fixed to a
         moving patch carried by its body from where they were at t = 0."""

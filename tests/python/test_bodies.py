@@ -236,3 +236,15 @@ def test_sudden_stop_runs_at_a_coarse_spacing(tmp_path):
     assert 0.12 < rec["runup_front_wall_m"] <= 0.175 + 1e-9
     assert rec["volume_drift_max"] < 0.08
     assert (tmp_path / "sudden_stop_snapshots.png").exists()
+
+
+def test_a_body_force_replaces_gravity(tmp_path):
+    # a tank in its own frame takes g - a_tank: here twice gravity, so the hydrostatic pressure doubles
+    sim = gw.Simulation(tank_case(probes=[[0.3, 0.02]]))
+    sim.run(until=0.1, progress=False)
+    p1 = sim.probes["tank.p0"][-1]
+    sim.set_body_force([0.0, -2 * 9.81])
+    sim.run(until=0.6, progress=False)
+    assert sim.probes["tank.p0"][-1] == pytest.approx(2 * p1, rel=0.05)
+    with pytest.raises(ValueError, match="2 finite components"):
+        sim.set_body_force([0.0, -9.81, 0.0])
