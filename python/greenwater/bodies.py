@@ -119,16 +119,33 @@ class Body:
     """One rigid body of a Simulation (``sim.bodies[NAME]``): its motion now and the fluid's load
     on it in the last step. Read-only views of the solver's state; ``set_motion`` replaces its law."""
 
-    def __init__(self, sim, index: int, name: str, patches: list, centre0):
+    def __init__(self, sim, index: int, name: str, patches: list, centre0, frame_law=None):
         self._sim, self.index, self.name, self.patches = sim, index, name, list(patches)
         self.centre0 = np.asarray(centre0, float)
+        self._frame_law = frame_law  # the case is solved in this body's frame: its motion from the law
 
     @property
     def state(self) -> dict:
         """Everything at once: centre, rotation, angle (2D) / quaternion (3D), velocity,
         acceleration, angular_velocity, angular_acceleration, force, pressure_force, moment,
-        wetted_area."""
-        return self._sim._solver.body_state(self.index)
+        wetted_area. A body that is the case's frame reports its motion in the world (its law)
+        and the load on its walls at rest."""
+        s = self._sim._solver.body_state(self.index)
+        if self._frame_law is not None:
+            loads = {k: s[k] for k in ("force", "pressure_force", "moment", "wetted_area", "name", "patches")}
+            s = dict(self._frame_law(self._sim.time))
+            s.update(loads)
+        return s
+
+    def to_world(self, points0) -> np.ndarray:
+        """Points given at t = 0 (world coordinates then) where the body has carried them now (in
+        the case's frame: a body that is the frame leaves them where they are)."""
+        if self._frame_law is not None:
+            return np.asarray(points0, float).reshape(-1, self._sim.dimensions)
+        s = self.state
+        p = np.asarray(points0, float).reshape(-1, self._sim.dimensions)
+        R = np.asarray(s["rotation"])
+        return (p - self.centre0) @ R.T + np.asarray(s["centre"])
 
     @property
     def position(self) -> np.ndarray:
@@ -166,16 +183,12 @@ class Body:
         m = self.state["moment"]
         return float(m) if self._sim.dimensions == 2 else np.asarray(m)
 
-    def to_world(self, points0) -> np.ndarray:
-        """Points given at t = 0 (world coordinates then) where the body has carried them now."""
-        s = self.state
-        p = np.asarray(points0, float).reshape(-1, self._sim.dimensions)
-        R = np.asarray(s["rotation"])
-        return (p - self.centre0) @ R.T + np.asarray(s["centre"])
-
     def set_motion(self, law) -> None:
         """Replaces the body's law from the next step: a callable t -> dict (module docstring) or a
         _core.PrescribedMotion; the per-step callback may call it to drive the body from outside."""
+        if self._frame_law is not None:
+            raise ValueError(f"body {self.name!r} is the frame the case is solved in (frame \"body\"); its law "
+                             "comes from the case")
         self._sim._solver.set_body_law(self.index, law, self.centre0.tolist())
 
     def row(self, time: float) -> list:

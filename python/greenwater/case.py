@@ -149,6 +149,11 @@ motion             a motion table, {"file": CSV path relative to the case file, 
                    taken relative to those at t = 0 and interpolated by cubic Hermite splines
 =================  ============================================================================
 
+frame              the frame the body's case is solved in: "inertial" (its walls move) | "body"
+                   (a container that only translates: its walls stay put and the fluid feels
+                   the body force g - a_body(t), so no geometry moves; VTU positions and velocities
+                   are then relative to the body) ["inertial"]
+
 The motions of one body add up (displacements add, rotations compose). Python's
 ``Simulation.bodies[NAME].set_motion(callable)`` gives any other law.
 
@@ -194,7 +199,7 @@ CASE_DEFAULTS = {
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": [], "body": None,
               "centre_of_gravity": None, "velocity": None, "angular_velocity": None, "oscillation": None,
-              "motion": None},
+              "motion": None, "frame": "inertial"},
 }
 
 #: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
@@ -645,7 +650,7 @@ class _Validator:
             if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
                 self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
         if kind == "free_surface":
-            for key in ("wall", "wall_velocity", *MOTION_FIELDS, "body", "centre_of_gravity"):
+            for key in ("wall", "wall_velocity", *MOTION_FIELDS, "body", "centre_of_gravity", "frame"):
                 if key in raw:
                     what = "walls" if key.startswith("wall") else "motion"
                     self.error(f"{path}.{key}", f"only solid patches have {what}; remove it")
@@ -680,6 +685,7 @@ class _Validator:
             "angular_velocity": lambda p, x: None if x is None else self.rate_table(p, x, angular=True),
             "oscillation": lambda p, x: None if x is None else self.oscillation(p, x),
             "motion": lambda p, x: None if x is None else self.motion_table(p, x),
+            "frame": lambda p, x: self.choice(p, x, ("inertial", "body")),
         }
         for key, check in checks.items():
             sub = f"{path}.{key}"
@@ -786,8 +792,10 @@ class _Validator:
             body = p.get("body") or (name if moving else None)
             if body is None:
                 continue
-            b = bodies.setdefault(body, {"patches": [], "centre_of_gravity": None, "source": None,
+            b = bodies.setdefault(body, {"patches": [], "centre_of_gravity": None, "source": None, "frame": "inertial",
                                          **{k: None for k in MOTION_FIELDS}})
+            if p.get("frame") == "body":
+                b["frame"] = "body"
             b["patches"].append(name)
             if p.get("centre_of_gravity") is not None:
                 if b["centre_of_gravity"] is not None and b["centre_of_gravity"] != p["centre_of_gravity"]:
@@ -802,6 +810,20 @@ class _Validator:
                 b["source"] = name
                 for k in MOTION_FIELDS:
                     b[k] = p.get(k)
+        framed = [n for n, b in bodies.items() if b["frame"] == "body"]
+        if len(framed) > 1:
+            self.error(f"patches.{bodies[framed[1]]['patches'][0]}.frame", f"only one body can be the frame the case is "
+                                                                          f"solved in; {framed[0]!r} already is")
+        for name in framed[:1]:
+            b = bodies[name]
+            osc = b.get("oscillation") or {}
+            axis = osc.get("axis") if osc else 0.0
+            turns = (b.get("angular_velocity") or any(v != 0 for v in (axis if isinstance(axis, list) else [axis or 0.0]))
+                     or (b.get("motion") and any(v for row in b["motion"]["angle"] for v in row)))
+            if turns:
+                self.error(f"patches.{b['source'] or b['patches'][0]}.frame",
+                           '"body" takes a body that only translates (a turning frame adds centrifugal, Euler and '
+                           'Coriolis forces); remove its rotation or use "inertial"')
         for body, b in bodies.items():
             if b["source"] is None:
                 self.error(f"patches.{b['patches'][0]}.body", f"body {body!r} has no motion: give velocity, "

@@ -170,14 +170,28 @@ class Simulation:
         solid_index = {n: i for i, (n, _) in enumerate(solids)}
         #: the case's moving bodies by name (greenwater.bodies.Body)
         self.bodies = {}
+        #: the body whose frame the case is solved in (frame "body"), with its law: its walls stay put
+        #: and the fluid feels g - a_body(t) (set before every step)
+        self.frame_body = None
         for bname, b in c["bodies"].items():
             centre = b["centre_of_gravity"] or default_centre([(c["patches"][p], d) for p in b["patches"]]).tolist()
             try:
                 law = prescribed_motion(d, b, centre)
-                index = self._solver.add_body(bname, [solid_index[p] for p in b["patches"]], law, list(centre))
+                if b["frame"] == "body":  # the walls at rest; loads still summed on them
+                    rest = getattr(_core, f"PrescribedMotion{d}")(list(centre))
+                    index = self._solver.add_body(bname, [solid_index[p] for p in b["patches"]], rest, list(centre))
+                    self.frame_body = (bname, law)
+                else:
+                    index = self._solver.add_body(bname, [solid_index[p] for p in b["patches"]], law, list(centre))
             except ValueError as e:
                 raise CaseError([f"patches.{b['source']}: {e}"]) from None
-            self.bodies[bname] = Body(self, index, bname, b["patches"], centre)
+            self.bodies[bname] = Body(self, index, bname, b["patches"], centre,
+                                      frame_law=law if b["frame"] == "body" else None)
+        if self.frame_body is not None:
+            # the initial velocity relative to the body; then g - a_body(0)
+            u0 = np.asarray(c["fluid"]["initial_velocity"], float) - np.asarray(self.frame_body[1](0.0)["velocity"])
+            self._solver.set_fluid_velocity(np.tile(u0, (self.initial_points, 1)).astype(self.dtype))
+            self._set_frame_force()
         #: per body, its body_NAME.csv rows (BODY_COLUMNS) at every sample
         self.body_series = {n: [] for n in self.bodies}
         self._probe_body = [None if p is None else next((n for n, b in c["bodies"].items() if p in b["patches"]), None)
@@ -293,9 +307,16 @@ class Simulation:
                                                    "kind": s["kind"].astype(np.int32)})
 
     # ---- running ----------------------------------------------------------------------------------------
+    def _set_frame_force(self):
+        """In a body's frame: the body force g - a_body(t) at the step's start."""
+        a = np.asarray(self.frame_body[1](self.time)["acceleration"], float)
+        self._solver.set_gravity((np.asarray(self.case["gravity"], float) - a).astype(self.dtype))
+
     def step(self, max_dt: float = math.inf) -> dict:
         """One time step (at most max_dt long); returns the step's log row."""
         t0 = _time.perf_counter()
+        if self.frame_body is not None:
+            self._set_frame_force()
         row = self._solver.step(max_dt)
         self.wall_seconds += _time.perf_counter() - t0
         self._sample()

@@ -248,3 +248,25 @@ def test_a_body_force_replaces_gravity(tmp_path):
     assert sim.probes["tank.p0"][-1] == pytest.approx(2 * p1, rel=0.05)
     with pytest.raises(ValueError, match="2 finite components"):
         sim.set_body_force([0.0, -9.81, 0.0])
+
+
+def test_a_translating_tank_in_its_own_frame_gives_the_moving_walls_loads():
+    # frame "body": the walls stay put and the water feels g - a_tank; the sensor's impulse per
+    # period agrees with the moving walls' (research/tank_frame.py: within 5 % at 10 mm)
+    from greenwater.statistics import impulse_per_period
+
+    out = {}
+    for frame in ("inertial", "body"):
+        raw = json.loads((__import__("pathlib").Path(__file__).resolve().parents[2] / "cases" / "kishiev_sloshing_2d"
+                          / "case_h120.json").read_text())
+        raw["resolution"]["spacing"] = 0.01
+        raw["patches"]["tank"]["frame"] = frame
+        sim = gw.Simulation(raw)
+        sim.run(until=1.5, progress=False)  # one period
+        p = sim.probes
+        out[frame] = impulse_per_period(p["time"], p["tank.p0"], 1.5, 0.0)["impulses"]
+        tank = sim.bodies["tank"]
+        assert tank.position[0] == pytest.approx(0.3 + 0.05 * math.sin(2 * math.pi * sim.time / 1.5), abs=1e-9)
+    assert out["body"] == pytest.approx(out["inertial"], rel=0.1)
+    raw = tank_case(oscillation={"period": 1.0, "direction": [0.05, 0], "axis": 2.0}, frame="body")
+    assert any('"body" takes a body that only translates' in e for e in errors_of(raw))
