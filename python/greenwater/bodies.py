@@ -28,7 +28,7 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Body", "BODY_COLUMNS", "prescribed_motion", "acceleration_law"]
+__all__ = ["Body", "BODY_COLUMNS", "prescribed_motion", "acceleration_law", "fastest_wall_speed"]
 
 #: Columns of body_NAME.csv: centre of gravity, orientation, velocities, the fluid's force on the
 #: body and its moment about the centre of gravity (SI units, angles in radians).
@@ -39,17 +39,21 @@ BODY_COLUMNS = {
 }
 
 
-def default_centre(patches) -> np.ndarray:
-    """The centre of the bounding box of the body's patches' vertices (world, t = 0)."""
+def world_vertices(patches) -> np.ndarray:
+    """The vertices of the body's patches ((spec, d) pairs) in world coordinates at t = 0."""
     from greenwater.geometry import patch_arrays, rotation_matrix
 
-    lo, hi = None, None
+    out = []
     for spec, d in patches:
         v, _ = patch_arrays(spec, d)
-        v = v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float)
-        lo = v.min(axis=0) if lo is None else np.minimum(lo, v.min(axis=0))
-        hi = v.max(axis=0) if hi is None else np.maximum(hi, v.max(axis=0))
-    return 0.5 * (lo + hi)
+        out.append(v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float))
+    return np.concatenate(out)
+
+
+def default_centre(patches) -> np.ndarray:
+    """The centre of the bounding box of the body's patches' vertices (world, t = 0)."""
+    v = world_vertices(patches)
+    return 0.5 * (v.min(axis=0) + v.max(axis=0))
 
 
 def prescribed_motion(d: int, body: dict, centre):
@@ -77,6 +81,25 @@ def prescribed_motion(d: int, body: dict, centre):
         ang = ang - np.array([np.interp(0.0, t, ang[:, k]) for k in range(ang.shape[1])])
         law.set_motion_table(t.tolist(), disp, ang[:, 0] if d == 2 else ang)
     return law
+
+
+def fastest_wall_speed(law, d: int, vertices, centre, end: float, samples: int = 2000) -> float:
+    """The largest speed of the body's vertices (t = 0 world coordinates) over [0, end], sampled:
+    |g_COG + omega x r| at the law's motion."""
+    c0 = np.asarray(centre, float)
+    r0 = np.asarray(vertices, float).reshape(-1, d) - c0
+    best = 0.0
+    for t in np.linspace(0.0, end, samples):
+        m = law(float(t))
+        R = np.asarray(m["rotation"])
+        r = r0 @ R.T
+        w = np.asarray(m["angular_velocity"], float)
+        if d == 2:
+            rot = float(w) * np.c_[-r[:, 1], r[:, 0]]
+        else:
+            rot = np.cross(w, r)
+        best = max(best, float(np.max(np.linalg.norm(np.asarray(m["velocity"]) + rot, axis=1))))
+    return best
 
 
 def acceleration_law(acceleration, centre, velocity0=None, dt: float = 1e-4):

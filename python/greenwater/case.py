@@ -91,7 +91,11 @@ divergence_damping.density_source  kappa of a density-error source rho kappa (1 
                                    docs/decisions/001-pbd-velocity-density-source-and-step.md]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
                                    (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
-                                   height (0 without gravity). Interior rows become
+                                   height (0 without gravity), or 6 U_body when larger, U_body the
+                                   fastest wall point of the case's prescribed bodies over the run
+                                   (the flow a body drives reaches about twice its speed, and c_S
+                                   stays three times the flow's, as 6 sqrt(g H) is for a dam
+                                   break's 2 sqrt(g H)). Interior rows become
                                    lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
                                    pressure builds over a few steps instead of overshooting
                                    (Lobovsky 2D: impact noise / 6, docs/decisions/012-quasi-compressible-pressure-rows.md). Keep it

@@ -22,7 +22,7 @@ import numpy as np
 
 from greenwater import _core
 from greenwater.case import CaseError, load_case, validate_case
-from greenwater.bodies import BODY_COLUMNS, Body, default_centre, prescribed_motion
+from greenwater.bodies import BODY_COLUMNS, Body, default_centre, fastest_wall_speed, prescribed_motion, world_vertices
 from greenwater.geometry import build_patch, flood_fill, world_bounds
 from greenwater.initial_fill import match_volume
 from greenwater.settings import solver_settings
@@ -161,11 +161,30 @@ class Simulation:
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
                  for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
-        try:
-            self._solver = cls(solver_settings(c, core_settings), [p for _, p in solids], walls, points,
-                               np.asarray(c["fluid"]["initial_velocity"], self.dtype))
-        except ValueError as e:
-            raise CaseError([str(e)]) from None
+        # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto"
+        laws, self.body_speed = {}, 0.0
+        for bname, b in c["bodies"].items():
+            specs = [(c["patches"][p], d) for p in b["patches"]]
+            centre = b["centre_of_gravity"] or default_centre(specs).tolist()
+            try:
+                laws[bname] = (centre, prescribed_motion(d, b, centre))
+            except ValueError as e:
+                raise CaseError([f"patches.{b['source']}: {e}"]) from None
+            self.body_speed = max(self.body_speed, fastest_wall_speed(
+                laws[bname][1], d, world_vertices(specs), centre, c["end_time"] or 10.0))
+
+        def build(settings):
+            try:
+                return cls(settings, [p for _, p in solids], walls, points, np.asarray(c["fluid"]["initial_velocity"],
+                                                                                   self.dtype))
+            except ValueError as e:
+                raise CaseError([str(e)]) from None
+
+        self._solver = build(solver_settings(c, core_settings))
+        if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in (core_settings or {})
+                and 6.0 * self.body_speed > self._solver.settings.sound_speed):
+            # "auto" with moving bodies: c_S = max(6 sqrt(g H), 6 U_body) (case.py)
+            self._solver = build(solver_settings(c, {**(core_settings or {}), "sound_speed": 6.0 * self.body_speed}))
         # moving bodies: their laws from the case (greenwater.bodies)
         solid_index = {n: i for i, (n, _) in enumerate(solids)}
         #: the case's moving bodies by name (greenwater.bodies.Body)
@@ -174,9 +193,8 @@ class Simulation:
         #: and the fluid feels g - a_body(t) (set before every step)
         self.frame_body = None
         for bname, b in c["bodies"].items():
-            centre = b["centre_of_gravity"] or default_centre([(c["patches"][p], d) for p in b["patches"]]).tolist()
+            centre, law = laws[bname]
             try:
-                law = prescribed_motion(d, b, centre)
                 if b["frame"] == "body":  # the walls at rest; loads still summed on them
                     rest = getattr(_core, f"PrescribedMotion{d}")(list(centre))
                     index = self._solver.add_body(bname, [solid_index[p] for p in b["patches"]], rest, list(centre))
@@ -544,6 +562,7 @@ class Simulation:
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
             "sound_speed": float(self.sound_speed),
+            "body_speed": float(self.body_speed),  # the prescribed bodies' fastest wall point (c_S "auto")
             # the fastest point against c_S: above ~1/3 the pressure lags the flow (a faster flow
             # than the auto rule assumes, e.g. a body entering still water: set sound_speed)
             "max_speed_over_sound_speed": (float(np.max(self.log["max_speed"])) / self.sound_speed

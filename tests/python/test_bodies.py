@@ -270,3 +270,19 @@ def test_a_translating_tank_in_its_own_frame_gives_the_moving_walls_loads():
     assert out["body"] == pytest.approx(out["inertial"], rel=0.1)
     raw = tank_case(oscillation={"period": 1.0, "direction": [0.05, 0], "axis": 2.0}, frame="body")
     assert any('"body" takes a body that only translates' in e for e in errors_of(raw))
+
+
+def test_auto_sound_speed_follows_the_fastest_body():
+    # c_S "auto" = max(6 sqrt(g H), 6 U_body): a tank swayed at 2 m/s peak over 12 cm of water
+    slow = gw.Simulation(tank_case())
+    assert slow.sound_speed == pytest.approx(6 * math.sqrt(9.81 * 0.12), rel=0.1) and slow.body_speed == 0
+    fast = gw.Simulation(tank_case(oscillation={"period": 0.5, "direction": [2.0 * 0.5 / (2 * math.pi), 0.0]}))
+    assert fast.body_speed == pytest.approx(2.0, rel=1e-3)
+    assert fast.sound_speed == pytest.approx(12.0, rel=1e-3)
+    # a rotation: the wall point farthest from the centre, |omega| r
+    turn = gw.Simulation(tank_case(angular_velocity=[[0.0, 4.0]]))
+    assert turn.body_speed == pytest.approx(4.0 * math.hypot(0.3, 0.15), rel=1e-6)
+    # an explicit value is kept
+    raw = tank_case(oscillation={"period": 0.5, "direction": [0.16, 0.0]})
+    raw["divergence_damping"] = {"sound_speed": 5.0}
+    assert gw.Simulation(raw).sound_speed == 5.0
