@@ -286,3 +286,31 @@ def test_auto_sound_speed_follows_the_fastest_body():
     raw = tank_case(oscillation={"period": 0.5, "direction": [0.16, 0.0]})
     raw["divergence_damping"] = {"sound_speed": 5.0}
     assert gw.Simulation(raw).sound_speed == 5.0
+
+
+def test_a_rotating_closed_tank_keeps_its_water_in_solid_body_rotation():
+    # no gravity, no free surface: water in solid-body rotation with its spinning tank stays so
+    # (the rigid velocity and acceleration of turning walls, 2.54-2.55); the same water in a tank
+    # at rest spins down at the walls
+    w, c = 1.0, np.array([0.2, 0.2])
+
+    def run(turning):
+        case = {"dimensions": 2, "gravity": [0.0, 0.0], "resolution": {"spacing": 0.02},
+                "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[0.2, 0.2]]},
+                "free_surface": {"detect": False},
+                "patches": {"tank": {"type": "solid", "geometry": "box", "min": [0, 0], "max": [0.4, 0.4]}}}
+        if turning:
+            case["patches"]["tank"]["angular_velocity"] = [[0.0, w]]
+        sim = gw.Simulation(case)
+        r = sim.positions - c
+        sim.set_velocities(np.c_[-w * r[:, 1], w * r[:, 0]])
+        sim.run(until=0.3, progress=False)
+        r = sim.positions - c
+        e = np.linalg.norm(sim.velocities - np.c_[-w * r[:, 1], w * r[:, 0]], axis=1)
+        return float(np.sqrt(np.mean(e ** 2))), sim
+
+    turning, sim = run(True)
+    at_rest, _ = run(False)
+    assert sim.bodies["tank"].angle == pytest.approx(0.3)
+    assert turning < 0.05 * w * 0.2  # 5 % of the speed 0.2 m from the axis; measured 0.0064 m/s (0.0045 at 10 mm)
+    assert turning < 0.5 * at_rest   # measured 0.0505 m/s

@@ -18,6 +18,8 @@
 
 #include <Eigen/Geometry>
 
+#include "greenwater/kernels/bodies.hpp"
+#include "greenwater/parallel.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
 #include "../instantiation_backend.hpp"
 
@@ -104,25 +106,21 @@ void FluidSolver<Dim, Real, B>::prescribe_wall_motion(Real dt) {
     const BodyMotion<Dim, Real> m = bd.next.template cast<Real>();
     for (Index p : bd.patches) wall_motion_[static_cast<std::size_t>(p)] = m;
   }
-  const Index nf = n_fluid_, n = cloud_.size();
-  for (Index k = nf; k < n; ++k) {
-    const Index p = cloud_.patch[k];
-    const Index body = body_of_patch_[static_cast<std::size_t>(p)];
-    if (body < 0) continue;
-    const BodyMotion<Dim, Real>& m = wall_motion_[static_cast<std::size_t>(p)];
-    const VecT x_next = placed(m.pose, placement_[static_cast<std::size_t>(p)])
-                            .to_world(previous_pose_[static_cast<std::size_t>(p)].to_body(cloud_.position[k]));
-    const VecT nrm = cloud_.normal[k];
-    const auto& w = walls_[static_cast<std::size_t>(p)];
-    const VecT g = w.surface_velocity - w.surface_velocity.dot(nrm) * nrm + m.point_velocity(x_next);
-    if (cloud_.kind[k] == PointKind::free_slip_wall) {
-      const VecT up = cloud_.velocity[cloud_.parent[k]];
-      cloud_.velocity[k] = up - (up - g).dot(nrm) * nrm;
-    } else {
-      cloud_.velocity[k] = g;
-    }
-    cloud_.acceleration[k] = m.point_acceleration(x_next);
+  // the wall points lie on the patches as they are now, at t (their transform since move_bodies)
+  const std::size_t np = patches_.size();
+  std::vector<RigidTransform<Dim, Real>> start(np), next(np);
+  std::vector<VecT> surface(np);
+  for (std::size_t q = 0; q < np; ++q) {
+    start[q] = patches_[q].transform();
+    next[q] = body_of_patch_[q] >= 0 ? placed(wall_motion_[q].pose, placement_[q]) : start[q];
+    surface[q] = walls_[q].surface_velocity;
   }
+  const Index nf = n_fluid_;
+  parallel_for(B{}, cloud_.size() - nf,
+               WallMotionKernel<Dim, Real>{nf, cloud_.patch.data(), cloud_.parent.data(), cloud_.kind.data(),
+                                           cloud_.position.data(), cloud_.normal.data(), body_of_patch_.data(),
+                                           wall_motion_.data(), next.data(), start.data(), surface.data(),
+                                           cloud_.velocity.data(), cloud_.acceleration.data()});
 }
 
 /// Step 3 above: the fluid's force on each body and its moment about the centre of gravity,
@@ -177,14 +175,12 @@ void FluidSolver<Dim, Real, B>::move_bodies() {
     }
     bd.now = bd.next;
   }
-  const Index nf = n_fluid_, n = cloud_.size();
-  for (Index k = nf; k < n; ++k) {
-    const auto q = static_cast<std::size_t>(cloud_.patch[k]);
-    if (body_of_patch_[q] < 0) continue;
-    const RigidTransform<Dim, Real>& now = patches_[q].transform();
-    cloud_.position[k] = now.to_world(previous_pose_[q].to_body(cloud_.position[k]));
-    cloud_.normal[k] = now.rotation * (previous_pose_[q].rotation.transpose() * cloud_.normal[k]);
-  }
+  std::vector<RigidTransform<Dim, Real>> now(patches_.size());
+  for (std::size_t q = 0; q < patches_.size(); ++q) now[q] = patches_[q].transform();
+  const Index nf = n_fluid_;
+  parallel_for(B{}, cloud_.size() - nf,
+               CarryWithBodyKernel<Dim, Real>{nf, cloud_.patch.data(), body_of_patch_.data(), now.data(),
+                                              previous_pose_.data(), cloud_.position.data(), cloud_.normal.data()});
 }
 
 #define GW_INSTANTIATE(D, R)                                                                              \
