@@ -284,16 +284,21 @@ def _wait(proc: subprocess.Popen, timeout: float):
     return proc.returncode, ru, timed_out
 
 
-def _read_series(work: Path) -> list:
+def read_jsonl(path: Path) -> list:
+    """The JSON objects of a file written one a line (runs.jsonl, series.jsonl, stability.jsonl);
+    a line cut by a kill is left out."""
     rows = []
-    p = work / "series.jsonl"
-    if p.exists():
-        for line in p.read_text().splitlines():
+    if path.exists():
+        for line in path.read_text().splitlines():
             try:
                 rows.append(json.loads(line))
             except ValueError:
-                pass  # a line cut by a kill
+                pass
     return rows
+
+
+def _read_series(work: Path) -> list:
+    return read_jsonl(work / "series.jsonl")
 
 
 def _read_json(p: Path):

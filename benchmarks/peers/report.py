@@ -11,10 +11,12 @@ Lobovsky runs, their sensor pressures (lobovsky_sensors.png).
 
 from __future__ import annotations
 
-import json
 import math
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import harness  # noqa: E402
 
 # The table's columns: (record field, heading); measures follow, one column each.
 COLUMNS = [
@@ -40,14 +42,8 @@ CASE_TITLES = {
 
 def load(out: Path) -> list:
     recs = {}
-    path = out / "runs.jsonl"
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                r = json.loads(line)
-            except ValueError:
-                continue
-            recs[(r.get("solver"), r.get("variant"), r.get("case"), r.get("resolution"))] = r
+    for r in harness.read_jsonl(out / "runs.jsonl"):  # the last record of a run wins
+        recs[(r.get("solver"), r.get("variant"), r.get("case"), r.get("resolution"))] = r
     return list(recs.values())
 
 

@@ -70,17 +70,6 @@ def parse(argv=None):
     return a
 
 
-def load_records(path: Path) -> list:
-    out = []
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                out.append(json.loads(line))
-            except ValueError:
-                pass  # a line cut by a kill
-    return out
-
-
 def log(msg: str) -> None:
     print(msg, flush=True)
 
@@ -89,7 +78,7 @@ def main(argv=None) -> int:
     a = parse(argv)
     a.output.mkdir(parents=True, exist_ok=True)
     runs_path = a.output / "runs.jsonl"
-    done = {harness.run_key(r) for r in load_records(runs_path) if r.get("status") != "failed_to_install"}
+    done = {harness.run_key(r) for r in harness.read_jsonl(runs_path) if r.get("status") != "failed_to_install"}
 
     # install each needed peer once, before any timing starts
     installs = {}

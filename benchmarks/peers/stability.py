@@ -103,17 +103,6 @@ def key(rec: dict) -> tuple:
     return (rec["solver"], rec["resolution"], rec["cfl"], rec["disorder"])
 
 
-def load(path: Path) -> list:
-    out = []
-    if path.exists():
-        for line in path.read_text().splitlines():
-            try:
-                out.append(json.loads(line))
-            except ValueError:
-                pass  # a line cut by a kill
-    return out
-
-
 def parse(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -152,7 +141,7 @@ def main(argv=None) -> int:
     a.output.mkdir(parents=True, exist_ok=True)
     path = a.output / "stability.jsonl"
     if not a.report_only:
-        done = {key(r) for r in load(path)} if not a.force else set()
+        done = {key(r) for r in harness.read_jsonl(path)} if not a.force else set()
         installs = {}
         for solver in a.solvers:
             env = harness.SOLVERS[solver]["env"] or solver
@@ -196,7 +185,7 @@ def _fmt(v, f="{:.3f}"):
 def report(out: Path) -> None:
     """stability.md (a table of every run, then one map per solver) and stability.png."""
     recs = {}
-    for r in load(out / "stability.jsonl"):
+    for r in harness.read_jsonl(out / "stability.jsonl"):
         recs[key(r)] = r  # the last record of a map point wins
     if not recs:
         print(f"[report] no runs in {out / 'stability.jsonl'}")
