@@ -37,6 +37,16 @@ py::array_t<T> array_of(const std::vector<T>& v) {
   return py::array_t<T>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
+/// A body's reference point given from Python as d numbers.
+template <int Dim>
+Vec<Dim, double> centre_of(const py::object& centre) {
+  const auto c = centre.cast<std::vector<double>>();
+  if (static_cast<int>(c.size()) != Dim) throw py::value_error("centre must have " + std::to_string(Dim) + " components");
+  Vec<Dim, double> c0;
+  for (int a = 0; a < Dim; ++a) c0[a] = c[static_cast<std::size_t>(a)];
+  return c0;
+}
+
 PatchType patch_type(const std::string& t) {
   if (t == "solid") return PatchType::solid;
   if (t == "free_surface") return PatchType::free_surface;
@@ -188,11 +198,7 @@ void bind(py::module_& m, const std::string& suffix) {
           "add_body",
           [](S& s, const std::string& name, const std::vector<Index>& patches, const py::object& law,
              const py::object& centre) {
-            const auto c = centre.cast<std::vector<double>>();
-            if (static_cast<int>(c.size()) != Dim) throw py::value_error("centre must have " + std::to_string(Dim) + " components");
-            Vec<Dim, double> c0;
-            for (int a = 0; a < Dim; ++a) c0[a] = c[static_cast<std::size_t>(a)];
-            return s.add_body(name, patches, motion_law_of<Dim>(law, c0));
+            return s.add_body(name, patches, motion_law_of<Dim>(law, centre_of<Dim>(centre)));
           },
           py::arg("name"), py::arg("patches"), py::arg("law"), py::arg("centre"),
           "Makes solid patches (indices) one rigid body moved by `law` (a PrescribedMotion or a callable t -> dict); "
@@ -206,11 +212,7 @@ void bind(py::module_& m, const std::string& suffix) {
       .def(
           "set_body_law",
           [](S& s, Index b, const py::object& law, const py::object& centre) {
-            const auto c = centre.cast<std::vector<double>>();
-            if (static_cast<int>(c.size()) != Dim) throw py::value_error("centre must have " + std::to_string(Dim) + " components");
-            Vec<Dim, double> c0;
-            for (int a = 0; a < Dim; ++a) c0[a] = c[static_cast<std::size_t>(a)];
-            s.set_body_law(b, motion_law_of<Dim>(law, c0));
+            s.set_body_law(b, motion_law_of<Dim>(law, centre_of<Dim>(centre)));
           },
           py::arg("body"), py::arg("law"), py::arg("centre"))
       .def("set_fluid_velocity",
