@@ -153,6 +153,33 @@ MotionLaw<Dim> motion_law_of(const py::object& law, const Vec<Dim, double>& cent
 }
 
 template <int Dim>
+FreeBodyProperties<Dim> free_body_of(double mass, const py::object& inertia, const py::object& centre,
+                                     const std::vector<bool>& free, double added_mass, bool surface_loads) {
+  FreeBodyProperties<Dim> p;
+  p.surface_loads = surface_loads;
+  p.mass = mass;
+  if constexpr (Dim == 2) {
+    p.inertia = inertia.cast<double>();
+  } else {
+    p.inertia = inertia.cast<Eigen::Matrix3d>();
+  }
+  p.centre0 = vec_of<Dim>(centre, "centre");
+  constexpr int n = Dim + FreeBodyProperties<Dim>::rotations;
+  if (static_cast<int>(free.size()) != n)
+    throw py::value_error("free must list " + std::to_string(n) + " degrees of freedom (translations, then rotations)");
+  for (int k = 0; k < Dim; ++k) p.translation_free[static_cast<std::size_t>(k)] = free[static_cast<std::size_t>(k)];
+  for (int k = 0; k < FreeBodyProperties<Dim>::rotations; ++k)
+    p.rotation_free[static_cast<std::size_t>(k)] = free[static_cast<std::size_t>(Dim + k)];
+  p.added_mass = added_mass;
+  return p;
+}
+
+template <int Dim>
+Curl<Dim, double> angular_value(const py::object& w, const char* what) {
+  return angular_of<Dim>(w, what);
+}
+
+template <int Dim>
 py::dict body_state_dict(const BodyState<Dim>& s) {
   py::dict d = motion_dict<Dim>(s.motion);
   d["name"] = s.name;
@@ -161,11 +188,20 @@ py::dict body_state_dict(const BodyState<Dim>& s) {
   d["pressure_force"] = vec_py<Dim>(s.loads.pressure_force);
   d["moment"] = angular_py<Dim>(s.loads.moment);
   d["wetted_area"] = s.loads.wetted_area;
+  d["surface_force"] = vec_py<Dim>(s.loads.surface_force);
+  d["surface_moment"] = angular_py<Dim>(s.loads.surface_moment);
+  d["surface_wetted_area"] = s.loads.surface_wetted_area;
   return d;
 }
 
 template MotionLaw<2> motion_law_of<2>(const py::object&, const Vec<2, double>&);
 template MotionLaw<3> motion_law_of<3>(const py::object&, const Vec<3, double>&);
+template FreeBodyProperties<2> free_body_of<2>(double, const py::object&, const py::object&, const std::vector<bool>&,
+                                               double, bool);
+template FreeBodyProperties<3> free_body_of<3>(double, const py::object&, const py::object&, const std::vector<bool>&,
+                                               double, bool);
+template Curl<2, double> angular_value<2>(const py::object&, const char*);
+template Curl<3, double> angular_value<3>(const py::object&, const char*);
 template py::dict body_state_dict<2>(const BodyState<2>&);
 template py::dict body_state_dict<3>(const BodyState<3>&);
 

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include "greenwater/solver/fluid_solver.hpp"
+#include "greenwater/solver/free_body.hpp"
 #include "greenwater/solver/prescribed_motion.hpp"
 
 namespace gw::bindings {
@@ -21,9 +22,21 @@ namespace py = pybind11;
 template <int Dim>
 MotionLaw<Dim> motion_law_of(const py::object& law, const Vec<Dim, double>& centre0);
 
+/// A free body's properties from Python: mass, inertia (2D: a number; 3D: a 3 x 3 matrix), the
+/// centre of gravity at t = 0, which degrees of freedom are free (Dim translations, then the
+/// rotations: 1 in 2D, 3 in 3D), the added mass of the coupling (< 0: automatic) and which load
+/// moves it (true: the integral over its geometry; false: the sum over its boundary points).
+template <int Dim>
+FreeBodyProperties<Dim> free_body_of(double mass, const py::object& inertia, const py::object& centre,
+                                     const std::vector<bool>& free, double added_mass, bool surface_loads);
+
+/// An angular quantity from Python: a number in 2D, 3 numbers in 3D.
+template <int Dim>
+Curl<Dim, double> angular_value(const py::object& w, const char* what);
+
 /// A body's state as a dict: name, patches, centre, angle (2D, rad) or quaternion (3D, w x y z),
 /// rotation (matrix), velocity, acceleration, angular_velocity, angular_acceleration, force,
-/// moment, pressure_force, wetted_area.
+/// moment, pressure_force, wetted_area, surface_force, surface_moment, surface_wetted_area.
 template <int Dim>
 py::dict body_state_dict(const BodyState<Dim>& s);
 

@@ -204,6 +204,21 @@ void bind(py::module_& m, const std::string& suffix) {
           "Makes solid patches (indices) one rigid body moved by `law` (a PrescribedMotion or a callable t -> dict); "
           "`centre`: its reference point at t = 0 (the callable's default centre)")
       .def(
+          "add_free_body",
+          [](S& s, const std::string& name, const std::vector<Index>& patches, double mass, const py::object& inertia,
+             const py::object& centre, const py::object& velocity, const py::object& angular_velocity,
+             const std::vector<bool>& free, double added_mass, bool surface_loads) {
+            return s.add_free_body(name, patches, free_body_of<Dim>(mass, inertia, centre, free, added_mass, surface_loads),
+                                   centre_of<Dim>(velocity), angular_value<Dim>(angular_velocity, "angular_velocity"));
+          },
+          py::arg("name"), py::arg("patches"), py::arg("mass"), py::arg("inertia"), py::arg("centre"),
+          py::arg("velocity"), py::arg("angular_velocity"), py::arg("free"), py::arg("added_mass") = -1.0, py::arg("surface_loads") = true,
+          "Makes solid patches one free rigid body (greenwater/solver/free_body.hpp): mass (kg; kg/m in 2D), inertia "
+          "about the centre of gravity (2D: I_zz; 3D: 3 x 3), centre of gravity at t = 0, initial velocity and angular "
+          "velocity, `free`: Dim translations then the rotations (False: held at the initial velocity), added_mass "
+          "of the coupling (< 0: automatic), surface_loads: moved by the load over its geometry (else over its boundary "
+          "points)")
+      .def(
           "set_gravity",
           [](S& s, const py::array& g) { s.set_gravity(points_of<Dim, Real>(g.attr("reshape")(1, Dim), "gravity")[0]); },
           py::arg("gravity"), "The body force per unit mass from the next step on (a tank's own frame: g - a_tank)")

@@ -28,7 +28,8 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Body", "BODY_COLUMNS", "prescribed_motion", "acceleration_law", "fastest_wall_speed"]
+__all__ = ["Body", "BODY_COLUMNS", "prescribed_motion", "acceleration_law", "fastest_wall_speed", "mass_properties",
+           "free_body_properties"]
 
 #: Columns of body_NAME.csv: centre of gravity, orientation, velocities, the fluid's force on the
 #: body and its moment about the centre of gravity (SI units, angles in radians).
@@ -48,6 +49,98 @@ def world_vertices(patches) -> np.ndarray:
         v, _ = patch_arrays(spec, d)
         out.append(v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float))
     return np.concatenate(out)
+
+
+def _world_geometry(patches):
+    """[(vertices in the world at t = 0, primitives, closed)] of (spec, d) pairs."""
+    from greenwater.geometry import patch_arrays, rotation_matrix
+
+    out = []
+    for spec, d in patches:
+        v, prims = patch_arrays(spec, d)
+        v = v @ rotation_matrix(d, spec.get("rotate")).T + np.asarray(spec.get("translate") or np.zeros(d), float)
+        prims = np.asarray(prims)
+        if prims.shape[1] == 2:  # segments: every vertex ends exactly two
+            _, counts = np.unique(prims.ravel(), return_counts=True)
+            closed = bool(len(counts)) and bool(np.all(counts == 2))
+        else:  # every edge shared by exactly two triangles
+            edges = np.sort(np.concatenate([prims[:, [0, 1]], prims[:, [1, 2]], prims[:, [2, 0]]]), axis=1)
+            _, counts = np.unique(edges, axis=0, return_counts=True)
+            closed = bool(len(counts)) and bool(np.all(counts == 2))
+        out.append((v, np.asarray(prims), closed))
+    return out
+
+
+def mass_properties(patches, d: int) -> dict:
+    """The region the closed patches ((spec, d) pairs) enclose, at unit density: "volume" (m^2 in
+    2D), "centroid" (world, t = 0) and "inertia" about the centroid (2D: the polar moment J_zz; 3D:
+    the 3 x 3 tensor). Sums over the segments (triangles) of signed triangles (tetrahedra) from
+    the origin, whichever way the patches are oriented. ValueError for an open patch."""
+    vol, first = 0.0, np.zeros(d)
+    second = 0.0 if d == 2 else np.zeros((3, 3))
+    for v, prims, closed in _world_geometry(patches):
+        if not closed:
+            raise ValueError("the body's patches must be closed to give its volume; close them or give mass, "
+                             "centre_of_gravity and inertia")
+        pv, sv, sm = 0.0, np.zeros(d), (0.0 if d == 2 else np.zeros((3, 3)))
+        if d == 2:
+            a, b = v[prims[:, 0]], v[prims[:, 1]]
+            cross = a[:, 0] * b[:, 1] - b[:, 0] * a[:, 1]
+            pv = cross.sum() / 2
+            sv = ((a + b) * cross[:, None]).sum(axis=0) / 6
+            sm = (cross * (a[:, 0] ** 2 + a[:, 0] * b[:, 0] + b[:, 0] ** 2 +
+                           a[:, 1] ** 2 + a[:, 1] * b[:, 1] + b[:, 1] ** 2)).sum() / 12
+        else:
+            a, b, c = v[prims[:, 0]], v[prims[:, 1]], v[prims[:, 2]]
+            det = np.einsum("ij,ij->i", a, np.cross(b, c))
+            pv = det.sum() / 6
+            sv = ((a + b + c) * det[:, None]).sum(axis=0) / 24
+            s_all = a + b + c
+            # the integral of x x^T over each tetrahedron (0, a, b, c): det/120 (a a^T + b b^T + c c^T + s s^T)
+            sm = sum(np.einsum("i,ij,ik->jk", det, w, w) for w in (a, b, c, s_all)) / 120
+        sign = 1.0 if pv >= 0 else -1.0  # a patch listed clockwise gives the negative of everything
+        vol += sign * pv
+        first += sign * sv
+        second = second + sign * sm
+    if not vol > 0:
+        raise ValueError("the body's patches enclose no volume")
+    centroid = first / vol
+    if d == 2:
+        inertia = float(second - vol * centroid @ centroid)
+    else:
+        cov = second - vol * np.outer(centroid, centroid)
+        inertia = np.trace(cov) * np.eye(3) - cov
+    return {"volume": float(vol), "centroid": centroid, "inertia": inertia}
+
+
+def free_body_properties(d: int, body: dict, patches) -> dict:
+    """mass, inertia, centre (of gravity, world at t = 0), free (d translations then the rotations),
+    velocity, angular_velocity and added_mass (< 0: automatic) of a validated free body
+    (case["bodies"][NAME] with "free" set): the fields given, the rest from the enclosed region at
+    uniform density (mass_properties). ValueError when the geometry cannot give what is missing."""
+    from greenwater.case import DEGREES_OF_FREEDOM
+
+    need_geometry = body["mass"] is None or body["inertia"] is None or body["centre_of_gravity"] is None
+    g = mass_properties(patches, d) if need_geometry else None
+    mass = body["mass"] if body["mass"] is not None else body["density"] * g["volume"]
+    centre = np.asarray(body["centre_of_gravity"] if body["centre_of_gravity"] is not None else g["centroid"], float)
+    if body["inertia"] is not None:
+        inertia = body["inertia"]
+    else:
+        inertia = g["inertia"] * (mass / g["volume"])  # uniform density about the centroid
+        if body["centre_of_gravity"] is not None:  # parallel axis to the given centre
+            r = centre - g["centroid"]
+            inertia = inertia + mass * (r @ r if d == 2 else (r @ r) * np.eye(3) - np.outer(r, r))
+    names = DEGREES_OF_FREEDOM[d]
+    dofs = body["degrees_of_freedom"] if body["degrees_of_freedom"] is not None else list(names)
+    rotations = 1 if d == 2 else 3
+    return {"mass": float(mass), "inertia": float(inertia) if d == 2 else np.asarray(inertia, float).tolist(),
+            "centre": centre.tolist(), "free": [n in dofs for n in names],
+            "velocity": list(body["initial_velocity"] or [0.0] * d),
+            "angular_velocity": (body["initial_angular_velocity"] if body["initial_angular_velocity"] is not None
+                                 else (0.0 if rotations == 1 else [0.0, 0.0, 0.0])),
+            "added_mass": -1.0 if body["added_mass"] in (None, "auto") else float(body["added_mass"]),
+            "surface_loads": body.get("loads", "surface") == "surface"}
 
 
 def default_centre(patches) -> np.ndarray:
@@ -142,8 +235,10 @@ class Body:
     """One rigid body of a Simulation (``sim.bodies[NAME]``): its motion now and the fluid's load
     on it in the last step. Read-only views of the solver's state; ``set_motion`` replaces its law."""
 
-    def __init__(self, sim, index: int, name: str, patches: list, centre0, frame_law=None):
+    def __init__(self, sim, index: int, name: str, patches: list, centre0, frame_law=None, free=None):
         self._sim, self.index, self.name, self.patches = sim, index, name, list(patches)
+        #: a free body's properties (free_body_properties: mass, inertia, ...), None for a prescribed one
+        self.free = free
         self.centre0 = np.asarray(centre0, float)
         self._frame_law = frame_law  # the case is solved in this body's frame: its motion from the law
 
@@ -197,18 +292,24 @@ class Body:
 
     @property
     def force(self) -> np.ndarray:
-        """The fluid's force on the body in the last step, N (N/m in 2D)."""
-        return np.asarray(self.state["force"])
+        """The fluid's force on the body in the last step, N (N/m in 2D): for a free body the load
+        that moves it (its "loads" field), for a prescribed one the sum over its boundary points."""
+        return np.asarray(self.state[self._load("force")])
+
+    def _load(self, what: str) -> str:
+        return f"surface_{what}" if self.free is not None and self.free["surface_loads"] else what
 
     @property
     def moment(self):
         """Its moment about the centre of gravity, N m (N m/m in 2D)."""
-        m = self.state["moment"]
+        m = self.state[self._load("moment")]
         return float(m) if self._sim.dimensions == 2 else np.asarray(m)
 
     def set_motion(self, law) -> None:
         """Replaces the body's law from the next step: a callable t -> dict (module docstring) or a
         _core.PrescribedMotion; the per-step callback may call it to drive the body from outside."""
+        if self.free is not None:
+            raise ValueError(f"body {self.name!r} is free (moved by its loads); only prescribed bodies take a motion")
         if self._frame_law is not None:
             raise ValueError(f"body {self.name!r} is the frame the case is solved in (frame \"body\"); its law "
                              "comes from the case")
@@ -218,10 +319,10 @@ class Body:
         """Its line of body_NAME.csv (BODY_COLUMNS)."""
         s = self.state
         c, u = list(s["centre"]), list(s["velocity"])
+        f, m = list(s[self._load("force")]), s[self._load("moment")]
         if self._sim.dimensions == 2:
-            return [time, *c, float(s["angle"]), *u, float(s["angular_velocity"]), *list(s["force"]),
-                    float(s["moment"])]
-        return [time, *c, *s["quaternion"], *u, *s["angular_velocity"], *list(s["force"]), *s["moment"]]
+            return [time, *c, float(s["angle"]), *u, float(s["angular_velocity"]), *f, float(m)]
+        return [time, *c, *s["quaternion"], *u, *s["angular_velocity"], *f, *m]
 
     def __repr__(self):
         return f"Body({self.name!r}, patches={self.patches}, position={self.position.tolist()})"

@@ -203,7 +203,9 @@ CASE_DEFAULTS = {
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": [], "body": None,
               "centre_of_gravity": None, "velocity": None, "angular_velocity": None, "oscillation": None,
-              "motion": None, "frame": "inertial"},
+              "motion": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
+              "initial_velocity": None, "initial_angular_velocity": None, "degrees_of_freedom": None,
+              "added_mass": "auto", "loads": "surface"},
 }
 
 #: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
@@ -218,6 +220,11 @@ _GEOMETRY_FIELDS = {"polyline": ("points", "closed"), "triangle": ("points",), "
 _POINT_COUNTS = {"triangle": 3, "quad": 4}
 #: The patch fields that move a body.
 MOTION_FIELDS = ("velocity", "angular_velocity", "oscillation", "motion")
+#: The patch fields of a free body (moved by its loads, greenwater/solver/free_body.hpp).
+FREE_FIELDS = ("mass", "density", "inertia", "initial_velocity", "initial_angular_velocity", "degrees_of_freedom",
+               "added_mass", "loads")
+#: The names of the degrees of freedom, translations then rotations.
+DEGREES_OF_FREEDOM = {2: ("x", "y", "rz"), 3: ("x", "y", "z", "rx", "ry", "rz")}
 _UNSUPPORTED = {
     "tank": "open boundaries are not supported yet; remove the field",
     "lambda_v": "removed: the wall-normal velocity feedback (3.74) was measured no better than (3.75) with lambda_b alone; delete the field",
@@ -654,7 +661,7 @@ class _Validator:
             if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
                 self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
         if kind == "free_surface":
-            for key in ("wall", "wall_velocity", *MOTION_FIELDS, "body", "centre_of_gravity", "frame"):
+            for key in ("wall", "wall_velocity", *MOTION_FIELDS, *FREE_FIELDS, "body", "centre_of_gravity", "frame"):
                 if key in raw:
                     what = "walls" if key.startswith("wall") else "motion"
                     self.error(f"{path}.{key}", f"only solid patches have {what}; remove it")
@@ -690,6 +697,14 @@ class _Validator:
             "oscillation": lambda p, x: None if x is None else self.oscillation(p, x),
             "motion": lambda p, x: None if x is None else self.motion_table(p, x),
             "frame": lambda p, x: self.choice(p, x, ("inertial", "body")),
+            "mass": lambda p, x: None if x is None else self.number(p, x, gt=0, unit="kg" + ("/m" if self.d == 2 else "")),
+            "density": lambda p, x: None if x is None else self.number(p, x, gt=0, unit="kg/m^3"),
+            "inertia": lambda p, x: None if x is None else self.inertia(p, x),
+            "initial_velocity": lambda p, x: None if x is None else self.vector(p, x),
+            "initial_angular_velocity": lambda p, x: None if x is None else self.angular(p, x),
+            "degrees_of_freedom": lambda p, x: None if x is None else self.degrees_of_freedom(p, x),
+            "added_mass": lambda p, x: self.number_or_auto(p, x, "a mass >= 0", "kg"),
+            "loads": lambda p, x: self.choice(p, x, ("surface", "points")),
         }
         for key, check in checks.items():
             sub = f"{path}.{key}"
@@ -704,6 +719,39 @@ class _Validator:
         if self.d == 2:
             return self.number(path, x)
         return self.vector(path, x) if self.d == 3 else None
+
+    def inertia(self, path, x):
+        """2D: I_zz (kg m^2/m); 3D: [Ixx, Iyy, Izz] or a symmetric 3 x 3 matrix (kg m^2)."""
+        if self.d == 2:
+            return self.number(path, x, gt=0, unit="kg m^2/m")
+        if isinstance(x, list) and len(x) == 3 and all(_is_number(v) for v in x):
+            x = [[x[0], 0, 0], [0, x[1], 0], [0, 0, x[2]]]
+        ok = (isinstance(x, list) and len(x) == 3 and all(isinstance(r, list) and len(r) == 3 and
+                                                          all(_is_number(v) for v in r) for r in x))
+        if not ok:
+            self.error(path, f"expected [Ixx, Iyy, Izz] or a 3 x 3 matrix about the centre of gravity, got {_show(x)}")
+            return None
+        m = [[float(v) for v in r] for r in x]
+        if any(abs(m[i][j] - m[j][i]) > 1e-9 * (abs(m[i][j]) + abs(m[j][i]) + 1e-300) for i in range(3) for j in range(3)):
+            self.error(path, "must be symmetric")
+            return None
+        import numpy as np
+        if np.linalg.eigvalsh(np.asarray(m)).min() <= 0:
+            self.error(path, "must be positive definite (every principal moment > 0)")
+            return None
+        return m
+
+    def degrees_of_freedom(self, path, x):
+        names = DEGREES_OF_FREEDOM[self.d]
+        if not isinstance(x, list) or not all(isinstance(v, str) for v in x):
+            self.error(path, f"expected a list of the free degrees of freedom among {list(names)}, got {_show(x)}")
+            return None
+        bad = [v for v in x if v not in names]
+        if bad:
+            self.error(path, f"unknown degree(s) of freedom {bad}; choose among {list(names)} "
+                             f"(translations along x, y{', z' if self.d == 3 else ''}, rotations r*)")
+            return None
+        return [v for v in names if v in x]
 
     def rate_table(self, path, x, angular):
         """[[t, value], ...] with increasing times."""
@@ -793,11 +841,30 @@ class _Validator:
             if p.get("type") != "solid":
                 continue
             moving = [k for k in MOTION_FIELDS if p.get(k) is not None]
-            body = p.get("body") or (name if moving else None)
+            free = [k for k in FREE_FIELDS if p.get(k) is not None and p.get(k) != CASE_DEFAULTS["patch"][k]]
+            body = p.get("body") or (name if moving or free else None)
             if body is None:
                 continue
             b = bodies.setdefault(body, {"patches": [], "centre_of_gravity": None, "source": None, "frame": "inertial",
-                                         **{k: None for k in MOTION_FIELDS}})
+                                         "free": None, **{k: None for k in MOTION_FIELDS},
+                                         **{k: None for k in FREE_FIELDS}})
+            for k in ("added_mass", "loads"):
+                b[k] = b[k] if b[k] is not None else CASE_DEFAULTS["patch"][k]
+            if free:
+                if moving:
+                    self.error(f"patches.{name}.{free[0]}", f"a body moves either by a prescribed motion "
+                                                            f"({moving[0]!r}) or freely (mass or density); remove one")
+                    continue
+                if b["free"] is not None and b["free"] != name:
+                    self.error(f"patches.{name}.{free[0]}", f"body {body!r} already has its free-body fields on patch "
+                                                            f"{b['free']!r}; give them on one patch of a body")
+                    continue
+                b["free"] = name
+                for k in FREE_FIELDS:
+                    b[k] = p.get(k) if p.get(k) is not None else b[k]
+                if p.get("frame") == "body":
+                    self.error(f"patches.{name}.frame", '"body" takes a body with a prescribed motion; a free body '
+                                                        'moves in the inertial frame')
             if p.get("frame") == "body":
                 b["frame"] = "body"
             b["patches"].append(name)
@@ -829,9 +896,20 @@ class _Validator:
                            '"body" takes a body that only translates (a turning frame adds centrifugal, Euler and '
                            'Coriolis forces); remove its rotation or use "inertial"')
         for body, b in bodies.items():
+            if b["free"] is not None:
+                if b["source"] is not None:
+                    self.error(f"patches.{b['free']}.mass", f"body {body!r} has a prescribed motion on patch "
+                                                            f"{b['source']!r}; a body is either prescribed or free")
+                elif b["mass"] is None and b["density"] is None:
+                    self.error(f"patches.{b['free']}.mass", f"free body {body!r} needs its mass (kg"
+                                                            f"{'/m' if self.d == 2 else ''}) or its density (kg/m^3)")
+                elif b["mass"] is not None and b["density"] is not None:
+                    self.error(f"patches.{b['free']}.density", "give mass or density, not both")
+                continue
             if b["source"] is None:
                 self.error(f"patches.{b['patches'][0]}.body", f"body {body!r} has no motion: give velocity, "
-                                                              "angular_velocity, oscillation or motion on one of its patches")
+                                                              "angular_velocity, oscillation or motion on one of its "
+                                                              "patches, or mass or density for a free body")
         return bodies
 
     def patch_points(self, path, raw, geometry):

@@ -22,7 +22,8 @@ import numpy as np
 
 from greenwater import _core
 from greenwater.case import CaseError, load_case, validate_case
-from greenwater.bodies import BODY_COLUMNS, Body, default_centre, fastest_wall_speed, prescribed_motion, world_vertices
+from greenwater.bodies import (BODY_COLUMNS, Body, default_centre, fastest_wall_speed, free_body_properties,
+                               prescribed_motion, world_vertices)
 from greenwater.geometry import build_patch, flood_fill, world_bounds
 from greenwater.initial_fill import match_volume
 from greenwater.settings import solver_settings
@@ -163,8 +164,19 @@ class Simulation:
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
         # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto"
         laws, self.body_speed = {}, 0.0
+        free = {}
         for bname, b in c["bodies"].items():
             specs = [(c["patches"][p], d) for p in b["patches"]]
+            if b["free"] is not None:  # moved by its loads (free_body.hpp)
+                try:
+                    free[bname] = free_body_properties(d, b, specs)
+                except ValueError as e:
+                    raise CaseError([f"patches.{b['free']}: {e}"]) from None
+                # c_S "auto": its initial speed (a body dropped into the water)
+                r = np.linalg.norm(world_vertices(specs) - np.asarray(free[bname]["centre"]), axis=1).max()
+                w = np.linalg.norm(np.atleast_1d(free[bname]["angular_velocity"]))
+                self.body_speed = max(self.body_speed, float(np.linalg.norm(free[bname]["velocity"]) + w * r))
+                continue
             centre = b["centre_of_gravity"] or default_centre(specs).tolist()
             try:
                 laws[bname] = (centre, prescribed_motion(d, b, centre))
@@ -193,6 +205,17 @@ class Simulation:
         #: and the fluid feels g - a_body(t) (set before every step)
         self.frame_body = None
         for bname, b in c["bodies"].items():
+            if bname in free:
+                f = free[bname]
+                try:
+                    index = self._solver.add_free_body(bname, [solid_index[p] for p in b["patches"]], f["mass"],
+                                                       f["inertia"], f["centre"], f["velocity"],
+                                                       f["angular_velocity"], f["free"], f["added_mass"],
+                                                       f["surface_loads"])
+                except ValueError as e:
+                    raise CaseError([f"patches.{b['free']}: {e}"]) from None
+                self.bodies[bname] = Body(self, index, bname, b["patches"], f["centre"], free=f)
+                continue
             centre, law = laws[bname]
             try:
                 if b["frame"] == "body":  # the walls at rest; loads still summed on them

@@ -85,7 +85,9 @@ def test_minimal_2d_case_gets_every_default():
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],
         "closed": True, "translate": [0.0, 0.0], "rotate": None, "wall": "no_slip", "wall_velocity": [0.0, 0.0],
         "probes": [], "body": None, "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
-        "oscillation": None, "motion": None, "frame": "inertial"}
+        "oscillation": None, "motion": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
+        "initial_velocity": None, "initial_angular_velocity": None, "degrees_of_freedom": None, "added_mass": "auto",
+        "loads": "surface"}
     assert (c["probes"], c["probe_names"], c["wave_probes"], c["wave_probe_names"]) == ([], [], [], [])
     assert c["bodies"] == {} and c["probe_patches"] == []
     assert all(isinstance(x, float) for x in c["patches"]["tank"]["points"][1])
@@ -99,7 +101,10 @@ def test_minimal_3d_case_gets_every_default():
                                     "translate": [0.0, 0.0, 0.0], "rotate": None, "wall": "no_slip",
                                     "wall_velocity": [0.0, 0.0, 0.0], "probes": [], "body": None,
                                     "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
-                                    "oscillation": None, "motion": None, "frame": "inertial"}
+                                    "oscillation": None, "motion": None, "frame": "inertial", "mass": None,
+                                    "density": None, "inertia": None, "initial_velocity": None,
+                                    "initial_angular_velocity": None, "degrees_of_freedom": None,
+                                    "added_mass": "auto", "loads": "surface"}
 
 
 def test_validation_does_not_change_its_input():

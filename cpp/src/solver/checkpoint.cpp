@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "greenwater/solver/fluid_solver.hpp"
+#include "greenwater/solver/free_body.hpp"
 #include "../instantiation_backend.hpp"
 
 namespace gw {
@@ -147,6 +148,68 @@ void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
   a.scalar("steps", steps_);
   a.scalar("removed_total", removed_total_);
   a.scalar("phase_times", phase_times_);
+  std::vector<double> free_bodies = free_body_records();  // their motion and last load drive the next step
+  a.vector("free_bodies", free_bodies);
+  if constexpr (std::is_same_v<Archive, StateReader>) set_free_body_records(free_bodies);
+}
+
+namespace {
+// centre, rotation, velocity, acceleration, angular velocity and acceleration; force, moment,
+// pressure force, wetted area, surface force, moment and wetted area
+constexpr int free_body_values(int dim) { return dim == 2 ? 2 + 4 + 2 + 2 + 1 + 1 + 2 + 1 + 2 + 1 + 2 + 1 + 1 : 3 + 9 + 3 + 3 + 3 + 3 + 3 + 3 + 3 + 1 + 3 + 3 + 1; }
+
+template <int Dim>
+void motion_values(std::vector<double>& r, const BodyMotion<Dim, double>& m, const BodyLoads<Dim>& l) {
+  auto put = [&r](const auto& v) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
+      r.push_back(v);
+    } else {
+      for (Eigen::Index k = 0; k < v.size(); ++k) r.push_back(v.data()[k]);
+    }
+  };
+  put(m.centre), put(m.pose.rotation), put(m.velocity), put(m.acceleration), put(m.angular_velocity),
+      put(m.angular_acceleration), put(l.force), put(l.moment), put(l.pressure_force), put(l.wetted_area), put(l.surface_force), put(l.surface_moment),
+      put(l.surface_wetted_area);
+}
+
+template <int Dim>
+const double* values_motion(const double* p, BodyMotion<Dim, double>& m, BodyLoads<Dim>& l) {
+  auto get = [&p](auto& v) {
+    if constexpr (std::is_arithmetic_v<std::decay_t<decltype(v)>>) {
+      v = *p++;
+    } else {
+      for (Eigen::Index k = 0; k < v.size(); ++k) v.data()[k] = *p++;
+    }
+  };
+  get(m.centre), get(m.pose.rotation), get(m.velocity), get(m.acceleration), get(m.angular_velocity),
+      get(m.angular_acceleration), get(l.force), get(l.moment), get(l.pressure_force), get(l.wetted_area), get(l.surface_force), get(l.surface_moment),
+      get(l.surface_wetted_area);
+  return p;
+}
+}  // namespace
+
+template <int Dim, class Real, class B>
+std::vector<double> FluidSolver<Dim, Real, B>::free_body_records() const {
+  std::vector<double> r;
+  for (const auto& bd : bodies_)
+    if (bd.free) motion_values<Dim>(r, bd.now, bd.loads);
+  return r;
+}
+
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::set_free_body_records(const std::vector<double>& r) {
+  std::size_t n = 0;
+  for (const auto& bd : bodies_) n += bd.free ? 1 : 0;
+  if (r.size() != n * static_cast<std::size_t>(free_body_values(Dim)))
+    throw StateReader::error("the state holds " + std::to_string(r.size() / free_body_values(Dim)) +
+                             " free bodies; this solver has " + std::to_string(n));
+  const double* p = r.data();
+  for (auto& bd : bodies_)
+    if (bd.free) {
+      p = values_motion<Dim>(p, bd.now, bd.loads);
+      bd.now.pose.translation = bd.now.centre - bd.now.pose.rotation * bd.free->centre0;
+      bd.next = bd.now;
+    }
 }
 
 template <int Dim, class Real, class B>
@@ -182,6 +245,8 @@ void FluidSolver<Dim, Real, B>::load_state(const std::string& bytes) {
 }
 
 #define GW_INSTANTIATE(D, R)                                                          \
+  template std::vector<double> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::free_body_records() const; \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::set_free_body_records(const std::vector<double>&); \
   template std::string FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::save_state() const; \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::load_state(const std::string&);
 #include "greenwater/instantiations.inc"

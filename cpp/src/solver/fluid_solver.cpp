@@ -101,6 +101,15 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
     for (const auto& q : c)
       if (q.found() && q.feature == Feature::interior) (q.signed_distance > 0 ? pos : neg)++;
     if (pos > neg) patch.flip();
+    if (pos + neg == 0 && patch.closed() && n_fluid_ > 0) {
+      // no fluid near it (a body above the water): a closed patch holding the fluid is a tank,
+      // whose normals point outwards; any other is a body, whose normals point into it
+      VecT lo = patch.vertices()[0], hi = lo;
+      for (const auto& v : patch.vertices()) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      const VecT far = patch.transform().to_world(hi + (hi - lo) + VecT::Ones());
+      const bool outward = closest_point(patch, far).signed_distance > 0;
+      if (outward != inside(patch, cloud_.position[0])) patch.flip();
+    }
   }
   rest_density_ = pbd_rest_density<Dim, Real>(delta_, Real(st.pbd_radius) * delta_);
   wall_weight_ = pbd_wall_weight<Dim, Real>(delta_, Real(st.pbd_radius) * delta_);

@@ -83,6 +83,12 @@ struct BodyLoads {
   Curl<Dim, double> moment = detail::zero_curl(static_cast<Curl<Dim, double>*>(nullptr));
   Vec<Dim, double> pressure_force = Vec<Dim, double>::Zero();  // the pressure part of `force`
   double wetted_area = 0;  // of the boundary points that carried the load (m^2; m in 2D)
+  /// The same load integrated over the body's real geometry (its segments or triangles, exact
+  /// normals and areas), the traction interpolated from the boundary points near each
+  /// quadrature point; `surface_wetted_area` is the part of the geometry they wet.
+  Vec<Dim, double> surface_force = Vec<Dim, double>::Zero();
+  Curl<Dim, double> surface_moment = detail::zero_curl(static_cast<Curl<Dim, double>*>(nullptr));
+  double surface_wetted_area = 0;
 };
 
 }  // namespace gw

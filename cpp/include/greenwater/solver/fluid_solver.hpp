@@ -29,6 +29,8 @@ namespace gw {
 
 template <class B, int Dim, class Real>
 class BackendOperators;  // greenwater/operators_impl.hpp
+template <int Dim>
+struct FreeBodyProperties;  // greenwater/solver/free_body.hpp
 
 /// Wall condition of a solid patch (thesis table 2.1).
 template <int Dim, class Real>
@@ -140,6 +142,11 @@ class FluidSolver {
   /// Returns the body's index. Throws std::invalid_argument for a patch that is unknown or
   /// already in a body.
   Index add_body(std::string name, std::vector<Index> patches, MotionLaw<Dim> law);
+  /// Makes the solid patches one free rigid body (free_body.hpp): moved by the fluid's load, its
+  /// weight (the solver's gravity) and contact with the fixed walls, from its centre of gravity
+  /// properties.centre0 at rest orientation with the initial velocity and angular velocity given.
+  Index add_free_body(std::string name, std::vector<Index> patches, const FreeBodyProperties<Dim>& properties,
+                      const Vec<Dim, double>& velocity, const Curl<Dim, double>& angular_velocity);
   Index body_count() const { return static_cast<Index>(bodies_.size()); }
   /// The body's motion at time() and the fluid's load on it in the last step.
   BodyState<Dim> body_state(Index body) const;
@@ -179,6 +186,7 @@ class FluidSolver {
   Index remove_outside();                               // cleanup.cpp, step 15
   void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
   void integrate_body_loads();                          // bodies.cpp: force and moment on each body
+  void integrate_surface_loads();                       // bodies.cpp: the same over the real geometry
   void move_bodies();                                   // bodies.cpp: the patches to their t + dt placement
   void place_bodies(double t);                          // bodies.cpp: every body at law(t)
   void finish_step(Real dt, StepReport& rep);           // fluid_solver.cpp
@@ -207,7 +215,12 @@ class FluidSolver {
     MotionLaw<Dim> law;
     BodyMotion<Dim, double> now, next;  // at time_ and at the end of the step being taken
     BodyLoads<Dim> loads;
+    std::shared_ptr<const FreeBodyProperties<Dim>> free;  // null: a prescribed body (law)
   };
+  Index claim_patches(const std::string& name, const std::vector<Index>& patches);  // bodies.cpp
+  void contact_fixed_walls(Body& body);                     // bodies.cpp: a free body against the fixed walls
+  std::vector<double> free_body_records() const;            // checkpoint.cpp: the free bodies' state
+  void set_free_body_records(const std::vector<double>& r);
   std::vector<Body> bodies_;
   std::vector<Index> body_of_patch_;                       // -1: a fixed patch
   std::vector<BodyMotion<Dim, Real>> wall_motion_;          // per patch: the motion its boundary points get
