@@ -44,8 +44,10 @@ pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil c
                                    off Ghia against 0.087), "none" with a free surface (the clamp
                                    breaks the rows' exactness for linear fields next to walls:
                                    hydrostatic pressure 1.8 % (2D) / 5.5 % (3D) off in still water)]
-integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [2]
-integration.position               1, 2, or 3 = jerk-corrected, eq. (3.89) [2]
+integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [1; with position 1 symplectic Euler,
+                                   which neither grows nor damps free-surface oscillations:
+                                   docs/decisions/020-symplectic-time-integration.md]
+integration.position               1 = (3.87), 2 = (3.88), or 3 = jerk-corrected, eq. (3.89) [1]
 integration.time_step.mode         "adaptive" | "fixed" ["adaptive"]
 integration.time_step.fixed        dt, > 0; required with mode "fixed", refused otherwise
 integration.time_step.cfl          eps_c of eq. (3.86), > 0 [1.8]
@@ -91,11 +93,14 @@ divergence_damping.density_source  kappa of a density-error source rho kappa (1 
                                    docs/decisions/001-pbd-velocity-density-source-and-step.md]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
                                    (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
-                                   height (0 without gravity), or 6 U_body when larger, U_body the
-                                   fastest wall point of the case's prescribed bodies over the run
-                                   (the flow a body drives reaches about twice its speed, and c_S
+                                   height (0 without gravity), or, when larger, 6 U for a moving
+                                   tank that holds the fluid (U its fastest wall point over the
+                                   run: the flow it drives reaches about twice its speed, and c_S
                                    stays three times the flow's, as 6 sqrt(g H) is for a dam
-                                   break's 2 sqrt(g H)). Interior rows become
+                                   break's 2 sqrt(g H)) and 30 U for a body the fluid is outside
+                                   of (a free body: its initial speed), whose entry spreads the
+                                   wetted surface several times faster than it moves
+                                   (docs/decisions/019-free-body-coupling.md). Interior rows become
                                    lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
                                    pressure builds over a few steps instead of overshooting
                                    (Lobovsky 2D: impact noise / 6, docs/decisions/012-quasi-compressible-pressure-rows.md). Keep it

@@ -162,11 +162,17 @@ class Simulation:
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
                  for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
-        # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto"
-        laws, self.body_speed = {}, 0.0
+        # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto":
+        # 6 U for a tank that holds the fluid and moves with it, 30 U for a body the fluid is
+        # outside of (it enters or crosses the water; docs/decisions/019-free-body-coupling.md)
+        laws, self.body_speed, body_sound_speed = {}, 0.0, 0.0
         free = {}
+        core_patch = dict(zip(c["patches"], patches))
         for bname, b in c["bodies"].items():
             specs = [(c["patches"][p], d) for p in b["patches"]]
+            holds = any(bool(core_patch[p].inside(points[:1])[0]) for p in b["patches"])
+            factor = 6.0 if holds else 30.0
+            before = self.body_speed
             if b["free"] is not None:  # moved by its loads (free_body.hpp)
                 try:
                     free[bname] = free_body_properties(d, b, specs)
@@ -175,15 +181,18 @@ class Simulation:
                 # c_S "auto": its initial speed (a body dropped into the water)
                 r = np.linalg.norm(world_vertices(specs) - np.asarray(free[bname]["centre"]), axis=1).max()
                 w = np.linalg.norm(np.atleast_1d(free[bname]["angular_velocity"]))
-                self.body_speed = max(self.body_speed, float(np.linalg.norm(free[bname]["velocity"]) + w * r))
+                speed = float(np.linalg.norm(free[bname]["velocity"]) + w * r)
+                self.body_speed = max(self.body_speed, speed)
+                body_sound_speed = max(body_sound_speed, factor * speed)
                 continue
             centre = b["centre_of_gravity"] or default_centre(specs).tolist()
             try:
                 laws[bname] = (centre, prescribed_motion(d, b, centre))
             except ValueError as e:
                 raise CaseError([f"patches.{b['source']}: {e}"]) from None
-            self.body_speed = max(self.body_speed, fastest_wall_speed(
-                laws[bname][1], d, world_vertices(specs), centre, c["end_time"] or 10.0))
+            speed = fastest_wall_speed(laws[bname][1], d, world_vertices(specs), centre, c["end_time"] or 10.0)
+            self.body_speed = max(before, speed)
+            body_sound_speed = max(body_sound_speed, factor * speed)
 
         def build(settings):
             try:
@@ -194,9 +203,9 @@ class Simulation:
 
         self._solver = build(solver_settings(c, core_settings))
         if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in (core_settings or {})
-                and 6.0 * self.body_speed > self._solver.settings.sound_speed):
-            # "auto" with moving bodies: c_S = max(6 sqrt(g H), 6 U_body) (case.py)
-            self._solver = build(solver_settings(c, {**(core_settings or {}), "sound_speed": 6.0 * self.body_speed}))
+                and body_sound_speed > self._solver.settings.sound_speed):
+            # "auto" with moving bodies: c_S = max(6 sqrt(g H), 6 U_tank, 30 U_body) (case.py)
+            self._solver = build(solver_settings(c, {**(core_settings or {}), "sound_speed": body_sound_speed}))
         # moving bodies: their laws from the case (greenwater.bodies)
         solid_index = {n: i for i, (n, _) in enumerate(solids)}
         #: the case's moving bodies by name (greenwater.bodies.Body)

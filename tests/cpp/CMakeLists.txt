@@ -5,6 +5,7 @@ add_executable(greenwater_tests
   test_flood_fill.cpp
   test_fluid_solver.cpp
   test_fluid_solver_instantiations.cpp
+  test_free_body.cpp
   test_geometry.cpp
   test_neighbour_search.cpp
   test_krylov.cpp

@@ -71,7 +71,7 @@ def test_minimal_2d_case_gets_every_default():
                           "initial_velocity": [0.0, 0.0], "initial_disorder": 0.0, "disorder_seed": 1}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
                                     "preconditioner": "auto", "positive_stencil": "auto"}
-    assert c["integration"] == {"velocity": 2, "position": 2, "time_step": {
+    assert c["integration"] == {"velocity": 1, "position": 1, "time_step": {
         "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}

@@ -31,7 +31,7 @@ ALTERNATIVES = {
     ("pressure_solver", "max_error"): 1e-4,
     ("pressure_solver", "preconditioner"): "amg",
     ("pressure_solver", "positive_stencil"): "next_to_dirichlet",
-    ("integration", "velocity"): 1,
+    ("integration", "velocity"): 2,
     ("integration", "position"): 3,
     ("integration", "time_step", "mode"): ("fixed", {"fixed": 1e-3}),
     ("integration", "time_step", "fixed"): ("fixed", {"mode": "fixed"}),

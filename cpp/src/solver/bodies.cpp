@@ -153,8 +153,15 @@ void FluidSolver<Dim, Real, B>::prescribe_wall_motion(Real dt) {
       Vec<Dim, double> g;
       for (int a = 0; a < Dim; ++a) g[a] = settings_.gravity[a];
       const BodyLoads<Dim>& l = bd.loads;
-      bd.next = advance_free_body<Dim>(fp, bd.now, fp.surface_loads ? l.surface_force : l.force,
-                                       fp.surface_loads ? l.surface_moment : l.moment, g, ms, double(dt));
+      if (steps_ == 0) {
+        // no load is known before the first pressure solve: the body keeps its initial motion
+        // for one step (a_1 = a_0 = 0), rather than falling freely through water that holds it
+        bd.next = advance_free_body<Dim>(fp, bd.now, -fp.mass * g, detail::zero_curl(static_cast<Curl<Dim, double>*>(nullptr)), g, 0.0,
+                                         double(dt));
+      } else {
+        bd.next = advance_free_body<Dim>(fp, bd.now, fp.surface_loads ? l.surface_force : l.force,
+                                         fp.surface_loads ? l.surface_moment : l.moment, g, ms, double(dt));
+      }
       contact_fixed_walls(bd);
     } else {
       bd.next = bd.law(time_ + double(dt));

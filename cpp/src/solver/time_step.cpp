@@ -17,7 +17,7 @@ namespace gw {
 /// eps_c Delta / |u_i| (3.86), the explicit-viscosity bound eps_nu (1/2)^d Delta^2 / nu ((3.84), with
 /// Delta^2: the bound must have units of time), an acceleration bound sqrt(0.1 Delta / |a|max) (a
 /// point starting from rest moves at most Delta/20 in its first step), growth by at most
-/// max_growth per step, and the user's maximum.
+/// max_growth per step, the CFL bound of the moving walls, and the user's maximum.
 template <int Dim, class Real, class B>
 Real FluidSolver<Dim, Real, B>::choose_time_step(NeighbourView nb, std::string& why) const {
   const SolverSettings& st = settings_;
@@ -53,6 +53,16 @@ Real FluidSolver<Dim, Real, B>::choose_time_step(NeighbourView nb, std::string& 
     dt = 0.05 * st.cfl * d / umax;
     why = "pair_floor";
   }
+  // (3.86) for the walls: a moving body's points move up to |g| (2.54) in the step; a wedge
+  // dropped at 5 m/s into water at rest would otherwise cross several spacings in its first step
+  double ubody = 0;
+  for (const auto& bd : bodies_)
+    for (Index p : bd.patches) {
+      const auto q = static_cast<std::size_t>(p);
+      for (const VecT& v : patches_[q].vertices())
+        ubody = std::max(ubody, bd.now.point_velocity(patches_[q].transform().to_world(v).template cast<double>()).norm());
+    }
+  if (ubody > 0) cap(st.cfl * d / ubody, "body");
   if (st.viscosity > 0) cap(st.viscous_safety * std::pow(0.5, Dim) * d * d / st.viscosity, "viscous");
   double amax = double(gravity_.norm());
   for (Index i = 0; i < n; ++i) amax = std::max(amax, double(cloud_.acceleration[i].norm()));

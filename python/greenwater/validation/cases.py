@@ -438,6 +438,146 @@ def sudden_stop(out: Path, spacing: float = 0.005, times=SUDDEN_STOP_TIMES) -> d
                     snapshots=len(shots), stopped=stopped, time_reached_s=sim.time)
 
 
+# ---- free bodies ------------------------------------------------------------------------------------------
+def _wedge_reference(name: str) -> np.ndarray:
+    """(t [ms], v [m/s]) of a copy kept in cases/wedge_entry_2d (sources in its header), in time order."""
+    data = np.genfromtxt(_repo() / "cases" / "wedge_entry_2d" / name, delimiter=",", comments="#", skip_header=1)
+    return data[np.argsort(data[:, 0])]
+
+
+WEDGE_EXPERIMENT = "yettou2006_wedge_freefall_velocity_exp.csv"
+WEDGE_BEM = "zhao_faltinsen1993_BEM_wedge_freefall_velocity.csv"
+
+
+def wedge_entry(out: Path, spacings=(0.01, 0.005), until: float = 0.025, loads_compared: bool = True) -> list:
+    """The free-falling wedge of Yettou et al. (2006): its downward speed during entry against the
+    experiment and the BEM of Zhao & Faltinsen (1993), the RMS difference over the first 20 ms,
+    at each spacing (wedge_entry_velocity.png); with ``loads_compared`` the first spacing again
+    with the wedge moved by the sum over its boundary points instead of the integral over its
+    geometry (thesis §2.8.2's two ways to the load)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    exp, bem = _wedge_reference(WEDGE_EXPERIMENT), _wedge_reference(WEDGE_BEM)
+    runs = [(sp, "surface") for sp in spacings] + ([(spacings[0], "points")] if loads_compared else [])
+    records, curves = [], []
+    for spacing, loads in runs:
+        case = load("wedge_entry_2d")
+        case["resolution"]["spacing"] = spacing
+        case["patches"]["wedge"]["loads"] = loads
+        tag = f"wedge_entry_{1000 * spacing:g}mm" + ("" if loads == "surface" else "_points")
+        sim = _simulation(case, tag)
+        wedge = sim.bodies["wedge"]
+        t, v = [0.0], [-float(wedge.velocity[1])]
+
+        def sample(s, row):
+            t.append(s.time)
+            v.append(-float(wedge.velocity[1]))
+
+        t0 = time.perf_counter()
+        sim.run(until=until, output=out / tag, progress=False, callback=sample)
+        wall = time.perf_counter() - t0
+        t, v = np.asarray(t), np.asarray(v)
+        err = {}
+        for name, ref in (("experiment", exp), ("bem", bem)):
+            m = ref[:, 0] <= 20.0
+            err[name] = float(np.sqrt(np.mean((np.interp(ref[m, 0] * 1e-3, t, v) - ref[m, 1]) ** 2)))
+        curves.append((f"greenwater Δ = {1000 * spacing:g} mm" + ("" if loads == "surface" else ", point loads"), t, v))
+        records.append(_figures(f"wedge entry Δ={1000 * spacing:g}mm loads={loads}", sim, wall,
+                                rms_velocity_experiment_m_s=err["experiment"], rms_velocity_bem_m_s=err["bem"],
+                                velocity_20ms_m_s=float(np.interp(0.02, t, v)),
+                                velocity_20ms_experiment_m_s=float(np.interp(20.0, exp[:, 0], exp[:, 1])),
+                                sound_speed=sim.sound_speed))
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    ax.plot(exp[:, 0], exp[:, 1], "ko", ms=3, label="experiment (Yettou et al. 2006)")
+    ax.plot(bem[:, 0], bem[:, 1], "k--", lw=1, label="BEM (Zhao & Faltinsen 1993)")
+    for label, t, v in curves:
+        ax.plot(1e3 * t, v, lw=1.3, label=label)
+    ax.set_xlabel("t after entry [ms]")
+    ax.set_ylabel("downward speed of the wedge [m/s]")
+    ax.set_xlim(0, 1e3 * until)
+    ax.set_ylim(0, 5.5)
+    ax.set_title("Free-falling wedge, 25° deadrise, 94 kg/m, 5.05 m/s at entry", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "wedge_entry_velocity.png", dpi=130)
+    plt.close(fig)
+    return records
+
+
+def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
+    """A box of half the water's density released at zero draft (cases/floating_box_2d): its
+    heave against time (floating_box_heave.png), the natural period from the zero crossings, the
+    draft averaged over whole periods in the second half of the run against the exact one (half
+    its height) and its drift from the first to the last of those periods, and the volume drift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    case = load("floating_box_2d")
+    case["resolution"]["spacing"] = spacing
+    case["end_time"] = until
+    box = case["patches"]["box"]
+    height = box["max"][1] - box["min"][1]
+    water = case["patches"]["water"]["points"][0][1]
+    exact = 0.5 * height  # half the water's density: half immersed
+    tag = f"floating_box_{1000 * spacing:g}mm"
+    sim = _simulation(case, tag)
+    body = sim.bodies["box"]
+    t, y, angle = [0.0], [float(body.position[1])], [0.0]
+
+    def sample(s, row):
+        t.append(s.time)
+        y.append(float(body.position[1]))
+        angle.append(float(body.angle))
+
+    t0 = time.perf_counter()
+    stopped = None
+    try:
+        sim.run(until=until, output=out / tag, progress=False, callback=sample)
+    except RuntimeError as e:
+        stopped = str(e)
+        print(f"floating box: {e}", flush=True)
+    wall = time.perf_counter() - t0
+    t, y, angle = np.asarray(t), np.asarray(y), np.asarray(angle)
+    # the draft: still-water level minus the bottom of the box (its centre minus half the height)
+    draft = water - (y - 0.5 * height)
+    eq = water - exact + 0.5 * height  # the centre's height at the exact draft
+    s = y - eq
+    ups = np.flatnonzero((s[:-1] < 0) & (s[1:] >= 0))  # upward crossings of the exact position
+    cross = t[ups] + (t[ups + 1] - t[ups]) * (-s[ups]) / (s[ups + 1] - s[ups])
+    period = float(np.median(np.diff(cross))) if len(cross) > 2 else float("nan")
+    late = t >= 0.5 * t[-1]
+    if np.isfinite(period) and (t[-1] - 0.5 * t[-1]) > 2 * period:
+        starts = np.arange(0.5 * t[-1], t[-1] - period + 1e-12, period)
+        means = [float(np.mean(draft[(t >= a) & (t < a + period)])) for a in starts]
+    else:
+        means = [float(np.mean(draft[late]))]
+    settled = float(np.mean(means))
+    vol = np.asarray(sim.log["volume"], float)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.4, 5.0), sharex=True)
+    ax.plot(t, 1000 * draft, lw=1.0, label=f"greenwater Δ = {1000 * spacing:g} mm")
+    ax.axhline(1000 * exact, color="k", ls="--", lw=0.8, label="exact (Archimedes)")
+    ax.set_ylabel("draft [mm]")
+    ax.legend(fontsize=7)
+    ax2.plot(t, np.degrees(angle), lw=1.0)
+    ax2.set_ylabel("roll [deg]")
+    ax2.set_xlabel("t [s]")
+    ax.set_title("Box of half the water's density released at zero draft", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "floating_box_heave.png", dpi=130)
+    plt.close(fig)
+    return _figures(f"floating box Δ={1000 * spacing:g}mm", sim, wall, natural_period_s=period,
+                    settled_draft_m=settled, exact_draft_m=exact, draft_error=settled / exact - 1,
+                    draft_drift=(means[-1] - means[0]) / exact if len(means) > 1 else 0.0,
+                    roll_max_deg=float(np.degrees(np.abs(angle).max())),
+                    volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
+                    stopped=stopped, time_reached_s=sim.time)
+
+
 # ---- determinism -------------------------------------------------------------------------------------------
 def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None, ratio: int = 20) -> dict:
     """The 2D dam break (a/Δ = ``ratio``) run twice with 2 threads and once with 1: identical probes and
@@ -468,7 +608,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
-          "sudden_stop": None, "determinism": None}
+          "sudden_stop": None, "wedge": None, "floating_box": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -507,6 +647,10 @@ def main(argv=None) -> int:
                 records += sloshing(out)
         elif name == "sudden_stop":
             records.append(sudden_stop(out, spacing=0.01 if a.quick else 0.005))
+        elif name == "wedge":
+            records += wedge_entry(out, spacings=(0.02,) if a.quick else (0.01, 0.005), loads_compared=not a.quick)
+        elif name == "floating_box":
+            records.append(floating_box(out, spacing=0.02, until=3.0) if a.quick else floating_box(out))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

@@ -39,8 +39,11 @@ struct SolverSettings {
   std::array<double, 3> gravity{0, -9.81, 0};
 
   // ---- integration (§3.7.1, §3.8.1) ----
-  VelocityScheme velocity_scheme = VelocityScheme::bdf2;
-  int position_order = 2;           // 1: (3.87), 2: (3.88), 3: jerk-corrected (3.89)
+  // BDF1 with (3.87) is symplectic Euler: neutral for the free surface's oscillations, where BDF2
+  // or (3.88) with the pressure of the step's start amplify them by ~(omega dt)^2 / 2 per step
+  // and still water erupts after a few seconds (docs/decisions/020-symplectic-time-integration.md)
+  VelocityScheme velocity_scheme = VelocityScheme::bdf1;
+  int position_order = 1;           // 1: (3.87), 2: (3.88), 3: jerk-corrected (3.89)
 
   // ---- time step (§3.7.2, §3.8.4) ----
   bool fixed_time_step = false;
