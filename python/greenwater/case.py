@@ -855,6 +855,7 @@ class _Validator:
                                          **{k: None for k in FREE_FIELDS}})
             for k in ("added_mass", "loads"):
                 b[k] = b[k] if b[k] is not None else CASE_DEFAULTS["patch"][k]
+            b["patches"].append(name)
             if free:
                 if moving:
                     self.error(f"patches.{name}.{free[0]}", f"a body moves either by a prescribed motion "
@@ -872,7 +873,6 @@ class _Validator:
                                                         'moves in the inertial frame')
             if p.get("frame") == "body":
                 b["frame"] = "body"
-            b["patches"].append(name)
             if p.get("centre_of_gravity") is not None:
                 if b["centre_of_gravity"] is not None and b["centre_of_gravity"] != p["centre_of_gravity"]:
                     self.error(f"patches.{name}.centre_of_gravity", f"body {body!r} has another centre_of_gravity on "

@@ -1,0 +1,137 @@
+"""Free rigid bodies (greenwater/solver/free_body.hpp, greenwater.bodies): mass properties from
+the geometry, the case fields and their errors, free fall, floor contact, the loads over the
+real geometry against the point sum, the wedge entry at a coarse resolution, and a restart that
+continues a free body bit for bit."""
+import copy
+import math
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+import greenwater as gw
+from greenwater.bodies import mass_properties
+from greenwater.case import CaseError, validate_case
+from greenwater.validation import cases
+
+
+def tank(**box):
+    """A 2D tank 1.2 m x 0.6 m, water 0.3 m deep, and a box body given by ``box`` fields."""
+    body = {"type": "solid", "geometry": "box", "min": [0.44, 0.30], "max": [0.76, 0.46], **box}
+    return {
+        "name": "box", "dimensions": 2, "end_time": 0.2,
+        "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[0.1, 0.1]]},
+        "resolution": {"spacing": 0.04},
+        "patches": {
+            "tank": {"type": "solid", "geometry": "box", "min": [0.0, 0.0], "max": [1.2, 0.6]},
+            "water": {"type": "free_surface", "geometry": "polyline", "points": [[-0.01, 0.3], [1.21, 0.3]]},
+            "box": body,
+        },
+    }
+
+
+def errors_of(raw):
+    with pytest.raises(CaseError) as info:
+        validate_case(raw)
+    return info.value.errors
+
+
+def test_mass_properties_of_closed_patches_are_exact():
+    box = {"type": "solid", "geometry": "box", "min": [1.0, 2.0], "max": [1.4, 2.2]}
+    m = mass_properties([(box, 2)], 2)
+    assert m["volume"] == pytest.approx(0.08)
+    assert m["centroid"] == pytest.approx([1.2, 2.1])
+    assert m["inertia"] == pytest.approx(0.08 * (0.4 ** 2 + 0.2 ** 2) / 12)
+    # a triangle listed clockwise: the same answers as counter-clockwise; centroid at a third of the height
+    tri = {"type": "solid", "geometry": "polyline", "closed": True, "points": [[0, 0], [-1, 1], [1, 1]]}
+    m = mass_properties([(tri, 2)], 2)
+    assert m["volume"] == pytest.approx(1.0) and m["centroid"] == pytest.approx([0.0, 2 / 3])
+    # 3D: a box 1 x 2 x 3 m, moved and turned about z by 90 degrees
+    b3 = {"type": "solid", "geometry": "box", "min": [0, 0, 0], "max": [1, 2, 3], "translate": [5, 0, 0],
+          "rotate": {"axis": [0, 0, 1], "angle": 90}}
+    m = mass_properties([(b3, 3)], 3)
+    assert m["volume"] == pytest.approx(6.0)
+    assert m["centroid"] == pytest.approx([5 - 1.0, 0.5, 1.5])
+    # about the centroid: the body's x axis (1 m) now lies along y
+    assert np.diag(m["inertia"]) == pytest.approx([6 * (1 + 9) / 12, 6 * (4 + 9) / 12, 6 * (1 + 4) / 12])
+    with pytest.raises(ValueError, match="closed"):
+        mass_properties([({"type": "solid", "geometry": "polyline", "points": [[0, 0], [1, 0]]}, 2)], 2)
+
+
+def test_the_case_names_the_free_body_fields_it_refuses():
+    assert validate_case(tank(density=500))["bodies"]["box"]["free"] == "box"
+    assert any("mass or density, not both" in e for e in errors_of(tank(density=500, mass=20)))
+    assert any("prescribed motion" in e for e in errors_of(tank(density=500, velocity=[[0, [0, 0]]])))
+    assert any("patches.box.degrees_of_freedom" in e and "'y'" in e for e in errors_of(tank(density=500, degrees_of_freedom=["heave"])))
+    assert any("patches.box.mass" in e and "> 0" in e for e in errors_of(tank(mass=-1)))
+    assert any("patches.box.loads" in e for e in errors_of(tank(density=500, loads="pressure")))
+    assert any("patches.box.added_mass" in e for e in errors_of(tank(density=500, added_mass="some")))
+    raw = tank(density=500)
+    raw["dimensions"] = 3
+    raw["patches"]["box"].update(min=[0.4, 0.0, 0.3], max=[0.8, 0.2, 0.46], inertia=[[1, 2, 0], [2, 1, 0], [0, 0, 1]])
+    assert any("positive definite" in e for e in errors_of(raw))
+    # an open polyline has no volume to give the mass from: the error names the patch and the fix
+    raw = tank()
+    raw["patches"]["box"] = {"type": "solid", "geometry": "polyline", "points": [[0.5, 0.4], [0.7, 0.4]], "density": 500}
+    with pytest.raises(CaseError, match="patches.box:.*closed.*give mass"):
+        gw.Simulation(raw)
+
+
+def test_a_body_above_the_water_falls_freely():
+    raw = tank(density=500, min=[0.44, 0.6], max=[0.76, 0.7])
+    raw["patches"]["tank"]["max"] = [1.2, 1.0]
+    sim = gw.Simulation(raw)
+    box = sim.bodies["box"]
+    assert box.free["mass"] == pytest.approx(500 * 0.32 * 0.1)
+    while sim.time < 0.2 - 1e-12:
+        sim.step()
+    # symplectic Euler with a constant g: v is exact; the first step holds (no load is known yet)
+    first = sim.log["dt"][0]
+    assert box.velocity[1] == pytest.approx(-9.81 * (sim.time - first), rel=1e-9)
+    assert box.force == pytest.approx([0.0, 0.0])
+
+
+def test_a_heavy_box_comes_to_rest_on_the_floor():
+    raw = tank(density=3000, min=[0.84, 0.10], max=[1.0, 0.2])
+    raw["patches"]["water"]["points"] = [[-0.01, 0.15], [0.6, 0.15], [0.6, -0.01]]  # water on the left only
+    raw["end_time"] = 0.5
+    sim = gw.Simulation(raw)
+    box = sim.bodies["box"]
+    lowest = []
+    sim.run(progress=False, callback=lambda s, row: lowest.append(box.position[1] - 0.05))
+    # it falls 0.1 m onto the floor and stays there (the water reaches it as it runs out)
+    assert min(lowest) > 0.5 * 0.04 - 1e-9  # never through the floor: the contact keeps Delta/2 clear
+    assert lowest[-1] < 0.6 * 0.04
+
+
+def test_the_wedge_entry_at_a_coarse_resolution(tmp_path):
+    # Delta = 20 mm (6875 points, 31 steps, 5 s). Measured: the speed at 20 ms 3.70 m/s (experiment
+    # 2.56, BEM 2.77), RMS off the experiment over the first 20 ms 0.96 m/s; with the load summed
+    # over the boundary points instead 3.62 and 0.90 (cases/wedge_entry_2d/README.md has the finer
+    # spacings). c_S "auto" is 30 times the entry speed.
+    rec = cases.wedge_entry(tmp_path, spacings=(0.02,), loads_compared=False)[0]
+    assert rec["sound_speed"] == pytest.approx(30 * 5.05, rel=0.01)
+    assert 2.9 < rec["velocity_20ms_m_s"] < 4.4  # decelerating, from 5.05 m/s
+    assert rec["rms_velocity_experiment_m_s"] < 1.2
+    assert (tmp_path / "wedge_entry_velocity.png").stat().st_size > 0
+
+
+def test_a_restart_continues_a_free_body_bit_for_bit(tmp_path):
+    raw = tank(density=500)
+    raw["end_time"] = 0.3
+    raw["output"] = {"interval": 0.05, "checkpoint_interval": 0.1}
+    whole = tmp_path / "whole"
+    sim = gw.Simulation(copy.deepcopy(raw), name="box")
+    sim.run(output=whole, progress=False)
+    names = sorted(f for f in os.listdir(whole) if f.startswith("checkpoint_"))
+    again = tmp_path / "again"
+    shutil.copytree(whole, again)
+    restarted = gw.Simulation.restart(again / names[0])
+    assert 0 < restarted.time < 0.3
+    restarted.run(progress=False)
+    a, b = sim.bodies["box"].state, restarted.bodies["box"].state
+    for k in ("centre", "rotation", "velocity", "surface_force"):
+        np.testing.assert_array_equal(np.asarray(a[k]), np.asarray(b[k]), err_msg=k)
+    np.testing.assert_array_equal(restarted.state()["position"], sim.state()["position"])
+    assert open(again / "body_box.csv").read() == open(whole / "body_box.csv").read()
