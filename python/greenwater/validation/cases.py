@@ -438,6 +438,58 @@ def sudden_stop(out: Path, spacing: float = 0.005, times=SUDDEN_STOP_TIMES) -> d
                     snapshots=len(shots), stopped=stopped, time_reached_s=sim.time)
 
 
+def sloshing_long_run(out: Path, spacing: float = 0.01, periods: int = 100) -> dict:
+    """Kishiev H = 120 mm for ``periods`` periods (issue: 100): the largest fluid volume change, the
+    points lost, and the pressure impulse per period over the last half of the periods, with its
+    drift (a straight line through them, its change over that half against their mean); chart
+    kishiev_long_run_impulse.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from greenwater.statistics import impulse_per_period
+
+    with open(_repo() / "cases" / "kishiev_sloshing_2d" / "case_h120.json", encoding="utf-8") as f:
+        case = json.load(f)
+    period = float(case["patches"]["tank"]["oscillation"]["period"])
+    case["resolution"]["spacing"] = spacing
+    case["end_time"] = periods * period
+    tag = f"kishiev_long_run_{1000 * spacing:g}mm"
+    sim = _simulation(case, tag)
+    t0 = time.perf_counter()
+    stopped = None
+    try:
+        sim.run(output=out / tag, progress=False)
+    except RuntimeError as e:
+        stopped = str(e)
+        print(f"long run: {e}", flush=True)
+    wall = time.perf_counter() - t0
+    p = sim.probes
+    imp = impulse_per_period(p["time"], p["tank.p0"], period, 0.0)["impulses"]
+    half = imp[len(imp) // 2:]
+    k = np.arange(len(half), dtype=float)
+    slope = float(np.polyfit(k, half, 1)[0]) if len(half) > 2 else float("nan")
+    mean = float(np.mean(half)) if half else float("nan")
+    vol = np.asarray(sim.log["volume"], float)
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(np.arange(1, len(imp) + 1), imp, "o-", ms=2, lw=0.8, label=f"greenwater Δ = {1000 * spacing:g} mm")
+    ax.axhline(KISHIEV_IMPULSE["case_h120.json"][1], color="k", ls="--", lw=0.8, label="experiment (Kishiev et al.)")
+    ax.set_xlabel("period")
+    ax.set_ylabel("pressure impulse per period [Pa s]")
+    ax.set_ylim(0, None)
+    ax.legend(fontsize=7)
+    ax.set_title(f"Kishiev H = 120 mm, T = {period:g} s: {len(imp)} periods", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "kishiev_long_run_impulse.png", dpi=130)
+    plt.close(fig)
+    return _figures(f"Kishiev H=120 long run Δ={1000 * spacing:g}mm", sim, wall, periods=len(imp),
+                    impulse_last_half_mean_Pa_s=mean, impulse_last_half_std_Pa_s=float(np.std(half)) if half else None,
+                    impulse_last_half_drift=slope * len(half) / mean if half else None,
+                    volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
+                    points_removed=int(sim.last_summary["points_removed"]), stopped=stopped, time_reached_s=sim.time)
+
+
 # ---- free bodies ------------------------------------------------------------------------------------------
 def _wedge_reference(name: str) -> np.ndarray:
     """(t [ms], v [m/s]) of a copy kept in cases/wedge_entry_2d (sources in its header), in time order."""
@@ -608,7 +660,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
-          "sudden_stop": None, "wedge": None, "floating_box": None, "determinism": None}
+          "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -647,6 +699,8 @@ def main(argv=None) -> int:
                 records += sloshing(out)
         elif name == "sudden_stop":
             records.append(sudden_stop(out, spacing=0.01 if a.quick else 0.005))
+        elif name == "sloshing_long_run":
+            records.append(sloshing_long_run(out, periods=10 if a.quick else 100))
         elif name == "wedge":
             records += wedge_entry(out, spacings=(0.02,) if a.quick else (0.01, 0.005), loads_compared=not a.quick)
         elif name == "floating_box":
