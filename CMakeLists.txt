@@ -55,6 +55,7 @@ add_library(greenwater_core STATIC
   cpp/src/solver/pressure_solve.cpp
   cpp/src/solver/pressure_sources.cpp
   cpp/src/solver/sampling.cpp
+  cpp/src/solver/settling.cpp
   cpp/src/solver/time_step.cpp
   cpp/src/solver/viscous_term.cpp
   cpp/src/solver/volume_conservation.cpp)

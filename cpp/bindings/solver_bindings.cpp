@@ -230,6 +230,16 @@ void bind(py::module_& m, const std::string& suffix) {
             s.set_body_law(b, motion_law_of<Dim>(law, centre_of<Dim>(centre)));
           },
           py::arg("body"), py::arg("law"), py::arg("centre"))
+      .def(
+          "settle",
+          [](S& s, int steps, const py::array& u) {
+            const auto v = points_of<Dim, Real>(u.attr("reshape")(1, Dim), "velocity")[0];
+            py::gil_scoped_release free;  // a Python motion law takes the GIL itself
+            s.settle(steps, v);
+          },
+          py::arg("steps"), py::arg("velocity"),
+          "Before the first step: settles the initial fill under gravity for `steps` steps, the velocity taken away "
+          "after each and the bodies held at rest; then the clock is put back and the fluid gets `velocity`")
       .def("set_fluid_velocity",
            [](S& s, const py::array& u) { s.set_fluid_velocity(points_of<Dim, Real>(u, "velocity")); }, py::arg("velocity"))
       .def("save_state", [](const S& s) { return py::bytes(s.save_state()); },

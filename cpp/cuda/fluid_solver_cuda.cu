@@ -30,6 +30,7 @@
 #include "../src/solver/pressure_solve.cpp"
 #include "../src/solver/pressure_sources.cpp"
 #include "../src/solver/sampling.cpp"
+#include "../src/solver/settling.cpp"
 #include "../src/solver/time_step.cpp"
 #include "../src/solver/viscous_term.cpp"
 #include "../src/solver/volume_conservation.cpp"

@@ -31,6 +31,12 @@ fluid.initial_disorder             random displacement of the initial fill's poi
                                    [-x, x] spacings per coordinate, 0 <= x <= 0.3 [0]: a perturbed
                                    start for stability studies (benchmarks/peers/stability.py)
 fluid.disorder_seed                integer seed of that displacement [1]
+fluid.settle                       steps of settling before t = 0, integer >= 0 [0]: the fluid
+                                   settles under gravity with its velocity taken away after each
+                                   step and the bodies held, into the gaps the lattice leaves at
+                                   walls it is not aligned with (summary.json's wall_offset says how
+                                   far off Delta/2 the nearest points stand). It calms, not cures,
+                                   the flow such gaps start (docs/decisions/021-settling-the-initial-fill.md)
 pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrcgstab"
                                    ["qmrcgstab"]; the thesis's "qmr" means "tfqmr"
 pressure_solver.max_iterations     integer, 1 <= x <= 1e6 [700]
@@ -191,7 +197,7 @@ CASE_DEFAULTS = {
     "": {"name": None, "description": "", "dimensions": REQUIRED, "precision": "double", "device": "cpu",
          "gravity": "gravity", "end_time": None},
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros",
-              "initial_disorder": 0.0, "disorder_seed": 1},
+              "initial_disorder": 0.0, "disorder_seed": 1, "settle": 0},
     "pressure_solver": {k: _N("pressure_solver", k) for k in
                         ("solver", "max_iterations", "max_error", "preconditioner", "positive_stencil")},
     "integration": {k: _N("integration", k) for k in ("velocity", "position")},
@@ -593,6 +599,7 @@ class _Validator:
             "initial_velocity": self.vector,
             "initial_disorder": lambda p, x: self.number(p, x, ge=0, le=0.3, unit="spacings"),
             "disorder_seed": lambda p, x: self.number(p, x, ge=0, integer=True),
+            "settle": lambda p, x: self.number(p, x, ge=0, le=10000, integer=True),
         }, extra=("flood_point",), satisfied=("flood_points",) if single else ())
         if single and "flood_points" in given:
             self.error("fluid.flood_point", "give either flood_point (one point) or flood_points (a list of points), "

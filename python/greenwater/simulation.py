@@ -40,6 +40,19 @@ _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "fre
 MAX_LATTICE_CELLS = 2e9
 
 
+def misaligned_wall_offset(solids, points, spacing: float) -> float:
+    """The largest |d - Delta/2| / Delta over the fill's points whose distance d to the nearest solid
+    patch is below 1.45 Delta: 0 when every wall stands Delta/2 off the lattice, up to 0.95 off a wall
+    the lattice is not aligned with (the first layer is then up to 1.5 Delta away, a void behind it)."""
+    if not len(points):
+        return 0.0
+    d = np.full(len(points), np.inf)
+    for p in solids:
+        d = np.minimum(d, np.asarray(p.closest_points(points, 1.5 * spacing)[2], float))
+    near = d < 1.45 * spacing
+    return float(np.max(np.abs(d[near] / spacing - 0.5))) if near.any() else 0.0
+
+
 def _check_lattice(lo, hi, spacing, dtype):
     """Refuses, naming the fields, an initial fill whose lattice cannot be built: coordinates too
     large for the precision, or more cells than MAX_LATTICE_CELLS."""
@@ -237,6 +250,13 @@ class Simulation:
                 raise CaseError([f"patches.{b['source']}: {e}"]) from None
             self.bodies[bname] = Body(self, index, bname, b["patches"], centre,
                                       frame_law=law if b["frame"] == "body" else None)
+        # the initial fill settled into the gaps at walls the lattice is not aligned with (fluid.settle)
+        #: steps of settling before t = 0, and the largest offset of a near-wall point from Delta/2
+        #: (spacings): 0 where every wall stands Delta/2 off the lattice
+        self.wall_offset = misaligned_wall_offset([p for _, p in solids], points, self.spacing)
+        self.settle_steps = int(c["fluid"]["settle"])
+        if self.settle_steps:
+            self._solver.settle(self.settle_steps, np.asarray(c["fluid"]["initial_velocity"], self.dtype))
         if self.frame_body is not None:
             # the initial velocity relative to the body; then g - a_body(0)
             u0 = np.asarray(c["fluid"]["initial_velocity"], float) - np.asarray(self.frame_body[1](0.0)["velocity"])
@@ -594,7 +614,9 @@ class Simulation:
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
             "sound_speed": float(self.sound_speed),
-            "body_speed": float(self.body_speed),  # the prescribed bodies' fastest wall point (c_S "auto")
+            "body_speed": float(self.body_speed),  # the bodies' fastest wall point (c_S "auto")
+            "settle_steps": int(self.settle_steps),  # fluid.settle: steps of settling before t = 0
+            "wall_offset": float(self.wall_offset),  # largest near-wall offset from Delta/2, spacings
             # the fastest point against c_S: above ~1/3 the pressure lags the flow (a faster flow
             # than the auto rule assumes, e.g. a body entering still water: set sound_speed)
             "max_speed_over_sound_speed": (float(np.max(self.log["max_speed"])) / self.sound_speed

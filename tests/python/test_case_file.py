@@ -68,7 +68,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["name"] == "dam" and c["description"] == "" and c["dimensions"] == 2
     assert (c["precision"], c["device"], c["gravity"], c["end_time"]) == ("double", "cpu", [0.0, -9.81], None)
     assert c["fluid"] == {"density": 1000.0, "viscosity": 1e-6, "flood_points": [[0.5, 0.2]],
-                          "initial_velocity": [0.0, 0.0], "initial_disorder": 0.0, "disorder_seed": 1}
+                          "initial_velocity": [0.0, 0.0], "initial_disorder": 0.0, "disorder_seed": 1, "settle": 0}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
                                     "preconditioner": "auto", "positive_stencil": "auto"}
     assert c["integration"] == {"velocity": 1, "position": 1, "time_step": {

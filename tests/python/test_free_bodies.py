@@ -135,3 +135,18 @@ def test_a_restart_continues_a_free_body_bit_for_bit(tmp_path):
         np.testing.assert_array_equal(np.asarray(a[k]), np.asarray(b[k]), err_msg=k)
     np.testing.assert_array_equal(restarted.state()["position"], sim.state()["position"])
     assert open(again / "body_box.csv").read() == open(whole / "body_box.csv").read()
+
+
+def test_settling_puts_the_clock_back_and_reports_the_wall_offset():
+    raw = tank(density=500)
+    del raw["patches"]["box"]
+    aligned = gw.Simulation(copy.deepcopy(raw))
+    assert aligned.wall_offset == pytest.approx(0.0, abs=1e-6) and aligned.settle_steps == 0
+    raw["patches"]["anchor"] = {"type": "solid", "geometry": "box", "min": [-0.48, -0.03], "max": [-0.4, -0.02]}
+    raw["fluid"]["settle"] = 5
+    raw["fluid"]["initial_velocity"] = [0.1, 0.0]
+    sim = gw.Simulation(raw)
+    assert sim.wall_offset == pytest.approx(0.25, abs=1e-6)  # the floor's first layer 0.75 spacing up
+    assert sim.time == 0.0 and sim.steps == 0
+    np.testing.assert_allclose(sim.velocities, np.tile([0.1, 0.0], (len(sim.velocities), 1)))
+    assert sim.positions[:, 1].min() < 0.75 * 0.04 - 1e-6  # the layer sank towards the floor

@@ -116,6 +116,10 @@ class FluidSolver {
   /// Replaces the fluid points' velocities (one per fluid point, in the cloud's current order):
   /// an initial field, or a coupling that imposes one. The history (BDF2) restarts from it.
   void set_fluid_velocity(const std::vector<VecT>& u);
+  /// Before the first step: `steps` steps of settling under gravity, the fluid's velocity taken
+  /// away after each and the bodies held at rest; then the clock is put back (time(), steps() as
+  /// before), every fluid point gets `velocity` and the bodies their t = 0 state (settling.cpp).
+  void settle(int steps, const VecT& velocity);
   Index total_removed() const { return removed_total_; }
   /// Sum over fluid points of Delta^d rho_rest / rho_i (PBD density), free-surface points counted
   /// as Delta^d: the volume the points represent.
