@@ -63,7 +63,7 @@ ALTERNATIVES = {
 #: Case fields the Python layer consumes itself (set-up, output), never the core's settings.
 PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("device",), ("end_time",),
                ("fluid", "flood_points"), ("fluid", "initial_velocity"), ("fluid", "initial_disorder"),
-               ("fluid", "disorder_seed"),
+               ("fluid", "disorder_seed"), ("fluid", "settle"),
                ("output", "directory"), ("output", "interval"), ("output", "probes_every_step"),
                ("output", "checkpoint_interval"), ("statistics", "start"), ("statistics", "event_threshold")}
 
