@@ -150,3 +150,21 @@ def test_settling_puts_the_clock_back_and_reports_the_wall_offset():
     assert sim.time == 0.0 and sim.steps == 0
     np.testing.assert_allclose(sim.velocities, np.tile([0.1, 0.0], (len(sim.velocities), 1)))
     assert sim.positions[:, 1].min() < 0.75 * 0.04 - 1e-6  # the layer sank towards the floor
+
+
+def test_a_box_released_at_zero_draft_sinks_past_its_floating_draft_in_half_a_period():
+    # cases/floating_box_2d at 20 mm, its first 0.6 s: released with its bottom on the water, the box
+    # (density 500, 0.32 x 0.16 m) sinks past the exact draft of 80 mm and turns back about half a
+    # natural period (~0.83 s) later. Measured: deepest draft 118 mm (1.48 x exact) at 0.40 s. What
+    # follows is not yet right (the case README: a near-wall flow erupts and the box floats high).
+    case = cases.load("floating_box_2d")
+    case["resolution"]["spacing"] = 0.02
+    case["end_time"] = 0.6
+    sim = gw.Simulation(case, base_dir=str(cases._repo() / "cases"))
+    box = sim.bodies["box"]
+    drafts, times = [], []
+    sim.run(progress=False, callback=lambda s, row: (drafts.append(0.3 - (box.position[1] - 0.08)), times.append(s.time)))
+    k = int(np.argmax(drafts))
+    assert 1.2 * 0.08 < drafts[k] < 1.9 * 0.08
+    assert 0.3 < times[k] < 0.55
+    assert drafts[-1] < drafts[k]  # on its way back up
