@@ -6,8 +6,11 @@ each node stands for one cell of volume Delta^d and the fill's volume is quantis
 layers: a free-surface patch at a height that is not a whole number of spacings above the floor
 is missed by up to Delta/2 (a tank filled to 0.15 m at Delta = 0.02 m holds 0.14 m of water).
 
-``match_volume`` measures what the quantisation lost or added at the free surface and corrects
-it by whole points. A node at distance ``d`` from a free-surface patch has the fraction
+``match_volume`` measures what the quantisation lost or added at the free surface. It can correct
+it by whole points (``whole_points=True``), but that partial layer of added (or removed) points at a
+flat surface started still water moving at 0.6 m/s, so the set-up only measures it and keeps the
+lattice: the fill holds whole layers, up to half a layer off the surface the case asks for
+(docs/decisions/022-whole-layers-at-the-free-surface.md). The match by whole points works as follows. A node at distance ``d`` from a free-surface patch has the fraction
 ``max(0, 1/2 - d/Delta)`` of its cell on the other side: for a kept node that part is fluid the
 region does not hold, for a node just beyond the patch (a neighbour of a kept node the fill did
 not reach, clear of solid walls) that part is fluid the region holds but the fill left out. Their
@@ -42,8 +45,10 @@ def _spread(weights: np.ndarray, count: int) -> np.ndarray:
     return picked[:count]
 
 
-def match_volume(points: np.ndarray, patches, spacing: float, lo, dimensions: int):
-    """Points of the flood fill with the volume matched at the free surface (module docstring).
+def match_volume(points: np.ndarray, patches, spacing: float, lo, dimensions: int, whole_points: bool = False):
+    """The region's volume at the free surface, and with ``whole_points`` the flood fill's points
+    with that volume matched by whole points (module docstring); without, the points are returned
+    as they are (the set-up's default).
 
     Returns ``(points, region_volume, added)``: the corrected points, the region's volume as
     measured (m^3, or m^2 in 2D) and the number of points added (negative: removed)."""
@@ -93,8 +98,10 @@ def match_volume(points: np.ndarray, patches, spacing: float, lo, dimensions: in
     cand, cx, beyond = cand[usable], cx[usable], beyond[usable]
 
     deficit = float(beyond.sum() - over.sum())  # cells the region holds beyond what the fill has
-    change = int(np.rint(deficit))
     region_volume = (n + deficit) * cell
+    if not whole_points:
+        return points, region_volume, 0
+    change = int(np.rint(deficit))
     if change > 0:
         picked = _spread(beyond, min(change, len(cx)))
         return np.concatenate([points, cx[picked]]), region_volume, len(picked)

@@ -159,17 +159,17 @@ class Simulation:
             raise CaseError(["fluid.flood_points: the flood fill produced no fluid points; move the flood points "
                              "into the region the patches enclose or reduce resolution.spacing"])
         self.regions = len(offsets) - 1
-        points, region_volume, added = match_volume(points, patches, self.spacing, lo, d)
+        # the region's volume; the fill keeps whole layers (initial_fill.py)
+        _, region_volume, _ = match_volume(points, patches, self.spacing, lo, d)
         disorder = c["fluid"]["initial_disorder"]
         if disorder:
             # a perturbed start: each coordinate moved by up to disorder * spacing; the lattice
             # points lie at least spacing / 2 inside the walls, so none leaves the fluid region
             rng = np.random.default_rng(c["fluid"]["disorder_seed"])
             points = (points + rng.uniform(-disorder, disorder, points.shape) * self.spacing).astype(self.dtype)
-        #: the initial fill: the region's volume, what the points hold (m^3; m^2 in 2D) and the
-        #: points added (removed, < 0) at the free surface to match them (initial_fill.py)
-        self.fill = {"volume_requested": float(region_volume), "volume_filled": len(points) * self.spacing ** d,
-                     "points_added": int(added)}
+        #: the initial fill: the region's volume and what the points hold (m^3; m^2 in 2D): whole
+        #: layers, up to half a layer off a free surface between lattice faces (initial_fill.py)
+        self.fill = {"volume_requested": float(region_volume), "volume_filled": len(points) * self.spacing ** d}
         self.initial_points = len(points)
         solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] == "solid"]
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
