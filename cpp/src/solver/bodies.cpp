@@ -42,6 +42,29 @@ RigidTransform<Dim, Real> placed(const RigidTransform<Dim, Real>& pose, const Ri
   return t;
 }
 
+/// The moment r x f about the centre: out of plane in 2D, a vector in 3D.
+template <int Dim>
+Curl<Dim, double> moment_of(const Vec<Dim, double>& r, const Vec<Dim, double>& f) {
+  if constexpr (Dim == 2) {
+    return r[0] * f[1] - r[1] * f[0];
+  } else {
+    return r.cross(f);
+  }
+}
+
+/// The viscous shear stress on a no-slip wall at boundary point k: rho nu (u_t - g_t) / d, from
+/// its parent fluid point at distance d (zero on a free-slip wall or without viscosity).
+template <int Dim, class Real>
+Vec<Dim, double> wall_shear(const PointCloud<Dim, Real>& c, Index k, double mu) {
+  if (c.kind[k] != PointKind::wall || !(mu > 0)) return Vec<Dim, double>::Zero();
+  const Vec<Dim, double> nrm = c.normal[k].template cast<double>();
+  const Index i = c.parent[k];
+  const Vec<Dim, double> rel = (c.velocity[i] - c.velocity[k]).template cast<double>();
+  const double dist = (c.position[i] - c.position[k]).template cast<double>().norm();
+  if (!(dist > 0)) return Vec<Dim, double>::Zero();
+  return mu / dist * (rel - rel.dot(nrm) * nrm);
+}
+
 }  // namespace
 
 /// The checks of add_body and add_free_body: the patches exist and are in no body yet.
@@ -229,24 +252,11 @@ void FluidSolver<Dim, Real, B>::integrate_body_loads() {
     const Index body = body_of_patch_[static_cast<std::size_t>(cloud_.patch[k])];
     if (body < 0) continue;
     Body& bd = bodies_[static_cast<std::size_t>(body)];
-    const Vec<Dim, double> nrm = cloud_.normal[k].template cast<double>();
-    const Vec<Dim, double> fp = double(cloud_.pressure[k]) * area * nrm;
-    Vec<Dim, double> f = fp;
-    if (cloud_.kind[k] == PointKind::wall && mu > 0) {
-      const Index i = cloud_.parent[k];
-      const Vec<Dim, double> rel = (cloud_.velocity[i] - cloud_.velocity[k]).template cast<double>();
-      const Vec<Dim, double> tang = rel - rel.dot(nrm) * nrm;
-      const double dist = (cloud_.position[i] - cloud_.position[k]).template cast<double>().norm();
-      if (dist > 0) f += mu * area / dist * tang;
-    }
-    const Vec<Dim, double> r = cloud_.position[k].template cast<double>() - bd.now.centre;
+    const Vec<Dim, double> fp = double(cloud_.pressure[k]) * area * cloud_.normal[k].template cast<double>();
+    const Vec<Dim, double> f = fp + area * wall_shear(cloud_, k, mu);
     bd.loads.force += f;
     bd.loads.pressure_force += fp;
-    if constexpr (Dim == 2) {
-      bd.loads.moment += r[0] * f[1] - r[1] * f[0];
-    } else {
-      bd.loads.moment += r.cross(f);
-    }
+    bd.loads.moment += moment_of<Dim>(cloud_.position[k].template cast<double>() - bd.now.centre, f);
     bd.loads.wetted_area += area;
   }
   integrate_surface_loads();
@@ -272,14 +282,7 @@ void FluidSolver<Dim, Real, B>::integrate_surface_loads() {
   for (Index k = nf; k < n; ++k) {
     const Index body = body_of_patch_[static_cast<std::size_t>(cloud_.patch[k])];
     if (body < 0) continue;
-    Sample smp{cloud_.position[k].template cast<double>(), Vec<Dim, double>::Zero(), double(cloud_.pressure[k])};
-    if (cloud_.kind[k] == PointKind::wall && mu > 0) {
-      const Vec<Dim, double> nrm = cloud_.normal[k].template cast<double>();
-      const Index i = cloud_.parent[k];
-      const Vec<Dim, double> rel = (cloud_.velocity[i] - cloud_.velocity[k]).template cast<double>();
-      const double dist = (cloud_.position[i] - cloud_.position[k]).template cast<double>().norm();
-      if (dist > 0) smp.shear = mu / dist * (rel - rel.dot(nrm) * nrm);
-    }
+    const Sample smp{cloud_.position[k].template cast<double>(), wall_shear(cloud_, k, mu), double(cloud_.pressure[k])};
     samples[static_cast<std::size_t>(body)].push_back(smp);
   }
   auto cell_of = [delta](const Vec<Dim, double>& x) {
@@ -323,13 +326,8 @@ void FluidSolver<Dim, Real, B>::integrate_surface_loads() {
       }
       if (!(nearest < 0.75 * delta) || !(wsum > 0)) return;
       const Vec<Dim, double> f = da * (p / wsum * nrm + shear / wsum);
-      const Vec<Dim, double> r = x - bd.now.centre;
       bd.loads.surface_force += f;
-      if constexpr (Dim == 2) {
-        bd.loads.surface_moment += r[0] * f[1] - r[1] * f[0];
-      } else {
-        bd.loads.surface_moment += r.cross(f);
-      }
+      bd.loads.surface_moment += moment_of<Dim>(x - bd.now.centre, f);
       bd.loads.surface_wetted_area += da;
     };
     for (Index q : bd.patches) {
