@@ -59,6 +59,12 @@ void bind_settings(py::module_& m) {
       .value("all", PositiveStencil::all)
       .value("next_to_dirichlet", PositiveStencil::next_to_dirichlet);
 
+  py::enum_<NeumannForm>(m, "NeumannForm", "How a Neumann row approximates du/dn at a wall (poisson.hpp)")
+      .value("finite_difference", NeumannForm::finite_difference)
+      .value("taylor", NeumannForm::taylor)
+      .value("linear_extrapolation", NeumannForm::linear_extrapolation)
+      .value("second_order", NeumannForm::second_order);
+
   using S = SolverSettings;
   py::class_<S> c(m, "SolverSettings",
                   "The flow solver's settings (solver_settings.hpp); a new object holds the defaults. "
@@ -91,6 +97,7 @@ void bind_settings(py::module_& m) {
   field(c, names, "preconditioner", &S::preconditioner);
   field(c, names, "diagonal_shift", &S::diagonal_shift);
   field(c, names, "lambda_laplacian", &S::lambda_laplacian);
+  field(c, names, "wall_neumann", &S::wall_neumann);
   field(c, names, "gradient_resolution", &S::gradient_resolution);
   field(c, names, "positive_stencil", &S::positive_stencil);
   field(c, names, "lambda_c", &S::lambda_c);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
+
 #include "greenwater/kernels/poisson_rows.hpp"
 #include "instantiation_backend.hpp"
 
@@ -15,8 +17,9 @@ NeumannForm parse_neumann_form(const std::string& name) {
   if (name == "finite_difference") return NeumannForm::finite_difference;
   if (name == "taylor") return NeumannForm::taylor;
   if (name == "linear_extrapolation") return NeumannForm::linear_extrapolation;
+  if (name == "second_order") return NeumannForm::second_order;
   throw std::invalid_argument("unknown Neumann form '" + name +
-                              "'; choose one of: finite_difference, taylor, linear_extrapolation");
+                              "'; choose one of: finite_difference, taylor, linear_extrapolation, second_order");
 }
 
 PositiveStencil parse_positive_stencil(const std::string& name) {
@@ -204,6 +207,36 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
   // (this loop, the diagonal below, assemble()) is host work, once per step, on OpenMP; the
   // products (apply) run on B.
   std::vector<std::uint8_t> degenerate(n, 0);
+  // second_order Neumann rows: a_b = factor M_p^-1 g_b from the quadratic fit at the parent p,
+  // M_p = sum_k w_pk m_k m_k^T with m_k = m(x_pk / h), g_b the tangential part of the Hessian,
+  // sum_a H_aa (1 - n_a^2) - sum_{a<b} 2 n_a n_b H_ab. A fit without enough neighbours keeps the
+  // Taylor row (a_b = 0).
+  constexpr int nq = quadratic_terms<Dim>();
+  if (options_.neumann == NeumannForm::second_order) curvature_.assign(n * nq, Real(0));
+  auto tangential_curvature_row = [&](Index i, Index p, double factor) {
+    using MatQ = Eigen::Matrix<double, nq, nq>;
+    using VecQ = Eigen::Matrix<double, nq, 1>;
+    MatQ mm = MatQ::Zero();
+    for (Index e = nb.offsets[p]; e < nb.offsets[p + 1]; ++e) {
+      const Vec<Dim, Real> xpk = x[nb.indices[e]] - x[p];
+      Real m[nq];
+      quadratic_basis<Dim, Real>(xpk * Real(1.0 / h), m);
+      VecQ mv;
+      for (int q = 0; q < nq; ++q) mv[q] = double(m[q]);
+      mm += wl(double(xpk.norm())) * (mv * mv.transpose());
+    }
+    const Vec<Dim, Real> nrm = bc_.normal[i];
+    VecQ g = VecQ::Zero();
+    int q = Dim;
+    for (int a = 0; a < Dim; ++a)
+      for (int b = a; b < Dim; ++b, ++q)
+        g[q] = a == b ? 1.0 - double(nrm[a]) * double(nrm[a]) : -2.0 * double(nrm[a]) * double(nrm[b]);
+    const Eigen::SelfAdjointEigenSolver<MatQ> es(mm);
+    const VecQ ev = es.eigenvalues();
+    if (!(ev[0] > 1e-8 * ev[nq - 1])) return;  // too few neighbours for a quadratic fit
+    const VecQ a = factor * (es.eigenvectors() * (es.eigenvectors().transpose() * g).cwiseQuotient(ev));
+    for (int k = 0; k < nq; ++k) curvature_[static_cast<std::size_t>(i) * nq + k] = Real(a[k]);
+  };
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {
@@ -267,9 +300,11 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
         parent_vector_[i] = (b_l_[p] * bc_.normal[i]) * Real(0.5 * d * double(inv_omega_l_[p]));
       } else {
         shift[i] = Real(-(1.0 + a * d + eps));
-        if (options_.neumann == NeumannForm::taylor)  // the kappa u_p / beta_p part of lap(u)_p in (3.59)
-          parent_coefficient_[i] =
+        if (options_.neumann == NeumannForm::taylor || options_.neumann == NeumannForm::second_order)
+          parent_coefficient_[i] =  // the kappa u_p / beta_p part of lap(u)_p in (3.59)
               Real(1.0 - options_.lambda_laplacian * 0.5 * d * d * double(reaction_[p]) / double(beta_[p]));
+        if (options_.neumann == NeumannForm::second_order)
+          tangential_curvature_row(i, p, 0.5 * options_.lambda_laplacian * d * d / (h * h));
       }
     }
   });
@@ -317,6 +352,23 @@ typename PoissonOperator<Dim, Real, B>::Row PoissonOperator<Dim, Real, B>::row(I
         const Index k = nb.indices[e];
         const Vec<Dim, Real> xpk = x[k] - x[p];
         const double c = weight(kl, double(xpk.norm()) / h) * double(parent_vector_[i].dot(xpk));
+        out.cols.push_back(k);
+        out.vals.push_back(c);
+        sum += c;
+      }
+      out.vals[0] -= sum;
+    } else if (!curvature_.empty()) {
+      constexpr int nq = quadratic_terms<Dim>();
+      const Real* a = curvature_.data() + static_cast<std::size_t>(i) * nq;
+      double sum = 0;
+      for (Index e = nb.offsets[p]; e < nb.offsets[p + 1]; ++e) {
+        const Index k = nb.indices[e];
+        const Vec<Dim, Real> xpk = x[k] - x[p];
+        Real m[nq];
+        quadratic_basis<Dim, Real>(xpk * Real(1.0 / h), m);
+        double c = 0;
+        for (int q = 0; q < nq; ++q) c += double(a[q]) * double(m[q]);
+        c *= weight(kl, double(xpk.norm()) / h);
         out.cols.push_back(k);
         out.vals.push_back(c);
         sum += c;
@@ -462,6 +514,7 @@ struct PoissonOperator<Dim, Real, B>::SumRows {
             op.parent_vector_.data(),
             op.parent_coefficient_.data(),
             op.clip_.data(),
+            op.curvature_.empty() ? nullptr : op.curvature_.data(),
             op.options_.neumann == NeumannForm::linear_extrapolation};
   }
   const Vec<Dim, Real>* x() const { return op.ops_.positions().data(); }
@@ -509,7 +562,8 @@ void PoissonOperator<Dim, Real, B>::diagonal(Real* d) const {
 template <int Dim, class Real, class B>
 void PoissonOperator<Dim, Real, B>::right_hand_side(const Real* values, Real* b) const {
   const auto& x = ops_.positions();
-  const double lambda = options_.neumann == NeumannForm::taylor ? options_.lambda_laplacian : 0.0;
+  const double lambda =
+      options_.neumann == NeumannForm::taylor || options_.neumann == NeumannForm::second_order ? options_.lambda_laplacian : 0.0;
   for (Index i = 0; i < n_; ++i) {
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {

@@ -50,6 +50,9 @@ pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil c
                                    off Ghia against 0.087), "none" with a free surface (the clamp
                                    breaks the rows' exactness for linear fields next to walls:
                                    hydrostatic pressure 1.8 % (2D) / 5.5 % (3D) off in still water)]
+pressure_solver.wall_neumann       the walls' Neumann rows: "taylor" (3.59) | "second_order" (the
+                                   tangential curvature from a quadratic fit at the parent) ["taylor";
+                                   docs/decisions/023-second-order-wall-rows.md]
 integration.velocity               1 = BDF1, 2 = BDF2, 3 = BDFA [1; with position 1 symplectic Euler,
                                    which neither grows nor damps free-surface oscillations:
                                    docs/decisions/020-symplectic-time-integration.md]
@@ -199,7 +202,8 @@ CASE_DEFAULTS = {
     "fluid": {"density": REQUIRED, "viscosity": REQUIRED, "flood_points": REQUIRED, "initial_velocity": "zeros",
               "initial_disorder": 0.0, "disorder_seed": 1, "settle": 0},
     "pressure_solver": {k: _N("pressure_solver", k) for k in
-                        ("solver", "max_iterations", "max_error", "preconditioner", "positive_stencil")},
+                        ("solver", "max_iterations", "max_error", "preconditioner", "positive_stencil",
+                         "wall_neumann")},
     "integration": {k: _N("integration", k) for k in ("velocity", "position")},
     "integration.time_step": {k: _N("integration", "time_step", k) for k in
                               ("mode", "fixed", "cfl", "min_distance", "wall_pairs", "max", "initial", "viscous")},
@@ -499,6 +503,7 @@ class _Validator:
             "max_error": lambda p, x: self.number(p, x, gt=0, lt=1),
             "preconditioner": lambda p, x: self.choice(p, x, ("auto", "jacobi", "amg", "none")),
             "positive_stencil": lambda p, x: self.choice(p, x, ("auto", "none", "all", "next_to_dirichlet")),
+            "wall_neumann": lambda p, x: self.choice(p, x, ("taylor", "second_order")),
         })
         case["integration"] = self.integration(raw.get("integration", {}))
         case["resolution"], _ = self.section("resolution", raw.get("resolution", {}), {

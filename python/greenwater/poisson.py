@@ -23,7 +23,7 @@ from greenwater import _core
 from greenwater.operators import LAPLACIANS, GreenwaterWarning, Operators, default_kernels
 
 SOLVERS = ("cg", "bicgstab", "gmres", "tfqmr", "qmrcgstab")
-NEUMANN_FORMS = ("finite_difference", "taylor", "linear_extrapolation")
+NEUMANN_FORMS = ("finite_difference", "taylor", "linear_extrapolation", "second_order")
 KINDS = {"interior": 0, "dirichlet": 1, "neumann": 2, "robin": 3}
 
 
@@ -89,8 +89,9 @@ class PoissonProblem:
     kernel, gradient_kernel : weighting functions (default: the thesis's pairing)
     beta, beta_gradient : variable coefficient (N,) and optionally its exact gradient (N, d)
     reaction : (N,) or scalar coefficient of the -reaction u term (implicit time steps)
-    neumann : ``"taylor"`` (3.19, default), ``"finite_difference"`` (3.17) or
-        ``"linear_extrapolation"`` (3.18)
+    neumann : ``"taylor"`` (3.19, default), ``"finite_difference"`` (3.17),
+        ``"linear_extrapolation"`` (3.18) or ``"second_order"`` ((3.59) with the tangential
+        curvature at the parent from a quadratic fit: exact for quadratic fields)
     lambda_laplacian : lambda_L of (3.19)
     positive_stencil : the §3.6.2 clamp of the sum version (keeps A an M-matrix)
     diagonal_shift : eps_ii of §3.6.2

@@ -74,6 +74,7 @@ CASE_FIELDS: dict[tuple, Field] = {
     ("pressure_solver", "max_error"): Field("max_error"),
     ("pressure_solver", "preconditioner"): Field("preconditioner", *_preconditioner()),
     ("pressure_solver", "positive_stencil"): Field("positive_stencil", *_auto(*_by_name(_core.PositiveStencil))),
+    ("pressure_solver", "wall_neumann"): Field("wall_neumann", *_by_name(_core.NeumannForm)),
     ("divergence_damping", "lambda_c"): Field("lambda_c"),
     ("divergence_damping", "c_min"): Field("c_min"),
     ("divergence_damping", "lambda_b"): Field("lambda_b"),

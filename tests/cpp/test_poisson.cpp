@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/poisson.hpp"
@@ -247,6 +248,103 @@ TEST(Poisson, FiniteDifferenceNeumannIsOnlyFirstOrder) {
     EXPECT_GT(e, 1e-6);  // not exact
     if (previous > 0) EXPECT_NEAR(previous / e, 2.0, 0.6) << "m=" << m;  // halves with the spacing
     previous = e;
+  }
+}
+
+namespace {
+
+/// u = cos(2x) cosh(y) + exp(x) sin(y), lap u = -3 cos(2x) cosh(y); du/dn = -u_x on the left edge.
+void smooth_field(const SquareProblem& p, std::vector<double>& exact, std::vector<double>& values) {
+  for (std::size_t i = 0; i < p.x.size(); ++i) {
+    const double X = p.x[i][0], Y = p.x[i][1];
+    exact[i] = std::cos(2 * X) * std::cosh(Y) + std::exp(X) * std::sin(Y);
+    const double ux = -2 * std::sin(2 * X) * std::cosh(Y) + std::exp(X) * std::sin(Y);
+    values[i] = p.bc.kind[i] == BoundaryCondition::interior    ? -3.0 * std::cos(2 * X) * std::cosh(Y)
+                : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i]
+                                                               : -ux;
+  }
+}
+
+PoissonOptions wall_options(LaplacianVariant variant, NeumannForm form) {
+  PoissonOptions opt;
+  opt.laplacian = variant;
+  opt.weighting = default_weighting(variant);
+  opt.neumann = form;
+  opt.diagonal_shift = 0.0;
+  return opt;
+}
+
+}  // namespace
+
+TEST(Poisson, SecondOrderNeumannRowsAreExactForTangentialCurvature) {
+  // u = x^2 + y^2: lap u = 4 but u_nn = 2 on the left edge, so the Taylor row (u_nn = lap u) is
+  // first order; the second-order row takes the tangential curvature from the fit and is exact.
+  for (auto variant : {LaplacianVariant::sum, LaplacianVariant::full_inverse})
+    for (auto form : {NeumannForm::taylor, NeumannForm::second_order}) {
+      SquareProblem p = square(21, 0.0, BoundaryCondition::neumann);
+      auto ops = make_operators<2, double>(p.x, 2.5 / 20, Weighting::wendland_c2);
+      const PoissonOperator<2, double> a(*ops, p.bc, {}, wall_options(variant, form));
+      std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
+      for (std::size_t i = 0; i < p.x.size(); ++i) {
+        exact[i] = p.x[i][0] * p.x[i][0] + p.x[i][1] * p.x[i][1];
+        values[i] = p.bc.kind[i] == BoundaryCondition::interior ? 4.0 : p.bc.kind[i] == BoundaryCondition::dirichlet ? exact[i] : 0.0;
+      }
+      ASSERT_TRUE(solve(a, u, values).converged());
+      const double e = relative_error(u, exact);
+      if (form == NeumannForm::second_order) EXPECT_LT(e, 1e-9) << laplacian_name(variant);
+      else EXPECT_GT(e, 1e-4) << laplacian_name(variant);
+    }
+}
+
+TEST(Poisson, SecondOrderNeumannRowsConvergeAtSecondOrder) {
+  // With a Laplacian exact for every quadratic (full inversion) the Neumann wall is the limit:
+  // Taylor rows give first order, second-order rows second order.
+  std::vector<double> taylor, second;
+  for (int m : {21, 41, 81}) {
+    SquareProblem p = square(m, 0.0, BoundaryCondition::neumann);
+    auto ops = make_operators<2, double>(p.x, 2.5 / (m - 1), Weighting::wendland_c2);
+    for (auto form : {NeumannForm::taylor, NeumannForm::second_order}) {
+      const PoissonOperator<2, double> a(*ops, p.bc, {}, wall_options(LaplacianVariant::full_inverse, form));
+      std::vector<double> exact(p.x.size()), values(p.x.size()), u(p.x.size(), 0.0);
+      smooth_field(p, exact, values);
+      ASSERT_TRUE(solve(a, u, values).converged());
+      (form == NeumannForm::taylor ? taylor : second).push_back(relative_error(u, exact));
+    }
+    std::printf("Delta = 1/%d: taylor %.3g, second_order %.3g\n", m - 1, taylor.back(), second.back());
+  }
+  for (std::size_t k = 1; k < second.size(); ++k) {
+    EXPECT_GT(std::log2(second[k - 1] / second[k]), 1.8);
+    EXPECT_LT(std::log2(taylor[k - 1] / taylor[k]), 1.3);
+    EXPECT_LT(second[k], 0.1 * taylor[k]);
+  }
+}
+
+TEST(Poisson, SumRowAtTheNeumannParentIsInconsistent) {
+  // Why the sum version stays first order next to a Neumann wall whatever the wall row: on the
+  // one-sided stencil of the wall's parent (boundary Delta to one side, 2.5 Delta to the other)
+  // the sum Laplacian is exact only for linear fields and r^2, so its truncation error on a smooth
+  // field does not fall with Delta; the full inversion's does (docs/decisions/023).
+  for (auto variant : {LaplacianVariant::sum, LaplacianVariant::full_inverse}) {
+    std::vector<double> parent_error;
+    for (int m : {21, 81}) {
+      SquareProblem p = square(m, 0.0, BoundaryCondition::neumann);
+      auto ops = make_operators<2, double>(p.x, 2.5 / (m - 1), Weighting::wendland_c2);
+      const PoissonOperator<2, double> a(*ops, p.bc, {}, wall_options(variant, NeumannForm::second_order));
+      std::vector<double> exact(p.x.size()), values(p.x.size()), b(p.x.size()), y(p.x.size());
+      smooth_field(p, exact, values);
+      a.right_hand_side(values.data(), b.data());
+      a.apply(exact.data(), y.data());
+      const double dx2 = 1.0 / double((m - 1) * (m - 1));  // rows are normalised by ~ Delta^2
+      double e = 0;
+      for (int j = 2; j < m - 2; ++j) e = std::max(e, std::abs(y[j * m + 1] - b[j * m + 1]) / dx2);
+      parent_error.push_back(e);
+    }
+    if (variant == LaplacianVariant::sum) {
+      EXPECT_GT(parent_error[1], 0.1);  // O(1) in units of lap u (here |lap u| <= 4.6)
+      EXPECT_LT(parent_error[0] / parent_error[1], 1.5);
+    } else {
+      EXPECT_GT(parent_error[0] / parent_error[1], 4.0);
+    }
   }
 }
 

@@ -13,7 +13,10 @@
 //             correction (3.19), (3.59), lap(u)_p = (f_p + kappa_p u_p) / beta_p: the reaction
 //             part enters the row, the grad(beta) . grad(u) part is neglected); or the
 //             linear extrapolation (3.18), which also
-//             involves the WLS gradient at p. d = ||x_b - x_p||, normals point out of the domain.
+//             involves the WLS gradient at p; or second_order: the Taylor row with the tangential
+//             curvature lap(u) - u_nn at p from a quadratic least-squares fit over p's neighbours,
+//             lambda_L d^2 / 2 sum_k w_pk a_b . m(x_pk / h) (u_k - u_p) on the left-hand side.
+//             d = ||x_b - x_p||, normals point out of the domain.
 //   Robin:    the Neumann row of du/dn plus alpha u_b = g.
 // The sum version is applied matrix-free (rows evaluated on the fly from the cloud); the
 // other variants need the gradient stencils of every neighbour and are assembled at set-up.
@@ -36,6 +39,9 @@ enum class NeumannForm : int {
   finite_difference = 0,  // (3.17): the one-sided difference to the parent
   taylor,                 // (3.19)/(3.59): plus lambda_L r_w times the Laplacian at the parent
   linear_extrapolation,   // (3.18): from the parent's WLS directional derivative
+  second_order,           // (3.59) with u_nn = lap(u)_p - (lap(u) - u_nn)_p, the tangential part from a
+                          // quadratic WLS fit at the parent: exact for quadratic fields (the Taylor
+                          // form takes u_nn = lap(u)_p and is first order where u curves along the wall)
 };
 
 NeumannForm parse_neumann_form(const std::string& name);
@@ -136,6 +142,7 @@ class PoissonOperator {
   PoissonOptions options_;
   std::vector<Real> beta_, reaction_, scale_, shift_, diag_, laplacian_factor_, parent_coefficient_;
   std::vector<VecT> bo_, grad_term_, parent_vector_;
+  std::vector<Real> curvature_;           // second_order: a_b of each Neumann / Robin row, quadratic_terms<Dim> each
   std::vector<Mat<Dim, Real>> cb_;        // full inversion: C_i B_i of (3.38)
   std::vector<VecT> m_, p_;               // inversion versions: B^ 1 and B_G t_i; naive: P_i
   std::vector<Real> inv_omega_l_, inv_omega_g_, density_;

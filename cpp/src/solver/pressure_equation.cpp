@@ -19,6 +19,7 @@ void FluidSolver<Dim, Real, B>::assemble_pressure_equation(Real dt, StepReport& 
   PoissonOptions popt;
   popt.diagonal_shift = st.diagonal_shift;
   popt.lambda_laplacian = st.lambda_laplacian;
+  popt.neumann = st.wall_neumann;
   popt.positive_stencil = *st.positive_stencil;
   bool any_dirichlet = false;
   for (auto k : state_.boundary.kind) any_dirichlet |= k == BoundaryCondition::dirichlet;

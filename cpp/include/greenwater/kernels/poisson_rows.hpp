@@ -6,6 +6,18 @@
 
 namespace gw {
 
+/// Terms of the quadratic least-squares basis m(x) = [x_1 .. x_d, x_1^2 / 2, x_1 x_2, .., x_d^2 / 2].
+template <int Dim>
+constexpr int quadratic_terms() { return Dim + Dim * (Dim + 1) / 2; }
+
+template <int Dim, class Real>
+GW_HOST_DEVICE inline void quadratic_basis(const Vec<Dim, Real>& x, Real* m) {
+  int q = 0;
+  for (int a = 0; a < Dim; ++a) m[q++] = x[a];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = a; b < Dim; ++b) m[q++] = a == b ? Real(0.5) * x[a] * x[a] : x[a] * x[b];
+}
+
 template <int Dim, class Real>
 struct SumPoissonRowData {
   const std::uint8_t* kind;            // BoundaryCondition
@@ -18,6 +30,7 @@ struct SumPoissonRowData {
   const Vec<Dim, Real>* parent_vector; // linear extrapolation: (d/2) B_p n_b / omega_p, else zero
   const Real* parent_coefficient;      // coefficient of u_p in a Neumann / Robin row (1, or the Taylor reaction term)
   const std::uint8_t* clip;            // per row: the positive-stencil clamp of §3.6.2 applies
+  const Real* curvature;               // second-order Neumann rows: a_b per point (quadratic_terms), else null
   bool linear_extrapolation;
 };
 
@@ -35,6 +48,18 @@ GW_HOST_DEVICE inline Real boundary_row(const SumPoissonRowData<Dim, Real>& d, c
     const Real up = u[p];
     for_each_neighbour<Dim, Real>(nb, x, p, xp, [&](Index k, const Vec<Dim, Real>& xpk, Real r) {
       v += K::w(r * inv_radius) * pv.dot(xpk) * (u[k] - up);
+    });
+  } else if (d.curvature) {  // lambda_L d^2 / 2 times the tangential curvature at p, from the quadratic fit
+    constexpr int nq = quadratic_terms<Dim>();
+    const Real* a = d.curvature + static_cast<std::size_t>(i) * nq;
+    const Vec<Dim, Real> xp = x[p];
+    const Real up = u[p];
+    for_each_neighbour<Dim, Real>(nb, x, p, xp, [&](Index k, const Vec<Dim, Real>& xpk, Real r) {
+      Real m[nq];
+      quadratic_basis<Dim, Real>(xpk * inv_radius, m);
+      Real c(0);
+      for (int q = 0; q < nq; ++q) c += a[q] * m[q];
+      v += K::w(r * inv_radius) * c * (u[k] - up);
     });
   }
   return v;

@@ -71,6 +71,11 @@ struct SolverSettings {
   Preconditioner preconditioner = Preconditioner::automatic;
   double diagonal_shift = 1e-8;     // eps_ii of §3.6.2
   double lambda_laplacian = 1.0;    // lambda_L of (3.59)
+  // The wall's Neumann rows (poisson.hpp): taylor (3.59) takes u_nn = lap(u) at the parent,
+  // second_order adds the tangential curvature from a quadratic fit there. The sum Laplacian's row
+  // at the parent is the limit next to a wall, so second_order does not raise the solver's order
+  // (docs/decisions/023-second-order-wall-rows.md).
+  NeumannForm wall_neumann = NeumannForm::taylor;
   // pressure force (3.10) only along directions the stencil resolves: moment eigenvalues below
   // this fraction of the largest give no force (momentum.cpp); 0: off
   double gradient_resolution = 1e-2;
