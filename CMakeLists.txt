@@ -58,7 +58,8 @@ add_library(greenwater_core STATIC
   cpp/src/solver/settling.cpp
   cpp/src/solver/time_step.cpp
   cpp/src/solver/viscous_term.cpp
-  cpp/src/solver/volume_conservation.cpp)
+  cpp/src/solver/volume_conservation.cpp
+  cpp/src/waves/wave_field.cpp)
 add_library(greenwater::core ALIAS greenwater_core)
 set_target_properties(greenwater_core PROPERTIES OUTPUT_NAME greenwater EXPORT_NAME core POSITION_INDEPENDENT_CODE ON)
 target_include_directories(greenwater_core PUBLIC
@@ -97,7 +98,7 @@ endif()
 if(GREENWATER_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE cpp/bindings/module.cpp cpp/bindings/operators_bindings.cpp cpp/bindings/poisson_bindings.cpp cpp/bindings/settings_bindings.cpp cpp/bindings/solver_bindings.cpp cpp/bindings/body_bindings.cpp)
+  pybind11_add_module(_core MODULE cpp/bindings/module.cpp cpp/bindings/operators_bindings.cpp cpp/bindings/poisson_bindings.cpp cpp/bindings/settings_bindings.cpp cpp/bindings/solver_bindings.cpp cpp/bindings/body_bindings.cpp cpp/bindings/waves_bindings.cpp)
   target_link_libraries(_core PRIVATE greenwater::core)
   target_compile_definitions(_core PRIVATE GREENWATER_VERSION="${PROJECT_VERSION}")
   install(TARGETS _core LIBRARY DESTINATION greenwater)

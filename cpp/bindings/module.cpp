@@ -17,6 +17,7 @@ void bind_poisson(py::module_& m);
 void bind_settings(py::module_& m);
 void bind_solver(py::module_& m);
 void bind_bodies(py::module_& m);
+void bind_waves(py::module_& m);
 }
 
 PYBIND11_MODULE(_core, m) {
@@ -65,5 +66,6 @@ PYBIND11_MODULE(_core, m) {
   gw::bindings::bind_poisson(m);
   gw::bindings::bind_settings(m);
   gw::bindings::bind_bodies(m);
+  gw::bindings::bind_waves(m);
   gw::bindings::bind_solver(m);
 }

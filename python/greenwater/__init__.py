@@ -5,7 +5,7 @@ C++ core (``greenwater._core``) through a small, typed Python API.
 """
 
 from greenwater._core import __version__
-from greenwater import clouds
+from greenwater import clouds, waves
 from greenwater.backends import backends, build_info, num_threads, set_num_threads
 from greenwater.operators import (
     LAPLACIANS,
@@ -22,6 +22,7 @@ from greenwater.simulation import KINDS, Simulation
 
 __all__ = [
     "__version__",
+    "waves",
     "backends",
     "build_info",
     "num_threads",

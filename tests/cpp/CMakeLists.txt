@@ -11,6 +11,7 @@ add_executable(greenwater_tests
   test_krylov.cpp
   test_operators.cpp
   test_poisson.cpp
+  test_waves.cpp
   test_weighting.cpp)
 target_link_libraries(greenwater_tests PRIVATE greenwater::core GTest::gtest GTest::gtest_main)
 gtest_discover_tests(greenwater_tests DISCOVERY_TIMEOUT 60)

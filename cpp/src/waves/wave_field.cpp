@@ -1,0 +1,301 @@
+// Wave theories of wave_field.hpp: Airy (2.43)-(2.47), Stokes second order, irregular seas from a
+// spectrum, with Wheeler's stretching (2.48).
+#include "greenwater/waves/wave_field.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+namespace gw::waves {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+/// The depth profiles of linear theory without overflow in deep water, at z' (clamped to the floor):
+/// cosh(k(z+d)) / sinh(kd), sinh(k(z+d)) / sinh(kd), cosh(k(z+d)) / cosh(kd).
+struct Profiles {
+  double cs, ss, cc;
+};
+
+Profiles profiles(double k, double z, double d) {
+  z = std::max(z, -d);
+  const double e1 = std::exp(k * z), e2 = std::exp(-k * (z + 2 * d)), e3 = std::exp(-2 * k * d);
+  return {(e1 + e2) / (1 - e3), (e1 - e2) / (1 - e3), (e1 + e2) / (1 + e3)};
+}
+
+double wheeler(double z, double eta, double d, Stretching s) {
+  if (s == Stretching::none) return z;
+  return (z - eta) * d / (d + eta);  // (2.48)
+}
+
+/// dz'/dt of (2.48) at a fixed point: the profiles move with the surface, -d (d + z) / (d + eta)^2 eta_t.
+double wheeler_rate(double z, double eta, double eta_t, double d, Stretching s) {
+  if (s == Stretching::none || z <= -d) return 0;
+  return -d * (d + z) / ((d + eta) * (d + eta)) * eta_t;
+}
+
+void check_regular(double height, double period, double depth) {
+  require(height >= 0 && std::isfinite(height), "wave height must be >= 0 m");
+  require(period > 0 && std::isfinite(period), "wave period must be > 0 s");
+  require(depth > 0 && std::isfinite(depth), "water depth must be > 0 m");
+}
+
+}  // namespace
+
+Vec3d WaveField::acceleration(const Vec3d& x, double t) const {
+  const double dt = 1e-4 * time_scale();
+  return (velocity(x, t + dt) - velocity(x, t - dt)) / (2 * dt);
+}
+
+double wavenumber(double omega, double depth, double g) {
+  require(omega > 0 && depth > 0 && g > 0, "wavenumber: omega, depth and gravity must be > 0");
+  double k = std::max(omega * omega / g, omega / std::sqrt(g * depth));
+  for (int it = 0; it < 100; ++it) {
+    const double th = std::tanh(k * depth);
+    const double f = g * k * th - omega * omega;
+    const double df = g * th + g * k * depth * (1 - th * th);
+    const double dk = f / df;
+    k -= dk;
+    if (std::abs(dk) < 1e-15 * k) break;
+  }
+  return k;
+}
+
+// ---- Airy ----
+
+Airy::Airy(double height, double period, double depth, double direction, double phase, Stretching stretching, double g)
+    : a_(height / 2), period_(period), depth_(depth), theta_(direction), phi_(phase), g_(g), stretching_(stretching) {
+  check_regular(height, period, depth);
+  omega_ = 2 * pi / period;
+  k_ = waves::wavenumber(omega_, depth, g);
+}
+
+double Airy::wavelength() const { return 2 * pi / k_; }
+
+double Airy::phase_at(const Vec3d& x, double t) const {
+  return k_ * (x[0] * std::cos(theta_) + x[1] * std::sin(theta_)) - omega_ * t + phi_;
+}
+
+double Airy::stretched(const Vec3d& x, double t) const { return wheeler(x[2], elevation(x, t), depth_, stretching_); }
+
+double Airy::elevation(const Vec3d& x, double t) const { return a_ * std::cos(phase_at(x, t)); }
+
+Vec3d Airy::velocity(const Vec3d& x, double t) const {  // (2.46), (2.47)
+  const double th = phase_at(x, t);
+  const Profiles p = profiles(k_, stretched(x, t), depth_);
+  const double uh = a_ * omega_ * p.cs * std::cos(th);
+  return {uh * std::cos(theta_), uh * std::sin(theta_), a_ * omega_ * p.ss * std::sin(th)};
+}
+
+Vec3d Airy::acceleration(const Vec3d& x, double t) const {  // d/dt of (2.46), (2.47), the stretching's motion included
+  const double th = phase_at(x, t), z = stretched(x, t);
+  const Profiles p = profiles(k_, z, depth_);
+  const double zt = wheeler_rate(x[2], elevation(x, t), a_ * omega_ * std::sin(th), depth_, stretching_);
+  const double ah = a_ * omega_ * omega_ * p.cs * std::sin(th) + a_ * omega_ * k_ * p.ss * std::cos(th) * zt;
+  return {ah * std::cos(theta_), ah * std::sin(theta_),
+          -a_ * omega_ * omega_ * p.ss * std::cos(th) + a_ * omega_ * k_ * p.cs * std::sin(th) * zt};
+}
+
+double Airy::dynamic_pressure(const Vec3d& x, double t) const {  // -dphi/dt of (2.44)
+  return g_ * a_ * profiles(k_, stretched(x, t), depth_).cc * std::cos(phase_at(x, t));
+}
+
+// ---- Stokes second order ----
+// phi = A1 cosh(k(z+d)) sin th + A2 cosh(2k(z+d)) sin 2th, A1 = a w / (k sinh kd), A2 = 3/8 a^2 w / sinh^4 kd;
+// eta = a cos th + (k a^2 / 4) cosh kd (2 + cosh 2kd) / sinh^3 kd cos 2th;
+// p / rho + g z = -phi_t - |u|^2 / 2 + C, C = a^2 w^2 / (4 sinh^2 kd): the phase mean of p at z = eta
+// vanishes at second order.
+
+Stokes2::Stokes2(double height, double period, double depth, double direction, double phase, Stretching stretching,
+                 double g)
+    : a_(height / 2), period_(period), depth_(depth), theta_(direction), phi_(phase), g_(g), stretching_(stretching) {
+  check_regular(height, period, depth);
+  omega_ = 2 * pi / period;
+  k_ = waves::wavenumber(omega_, depth, g);
+}
+
+double Stokes2::wavelength() const { return 2 * pi / k_; }
+
+double Stokes2::ursell() const { return 2 * a_ * wavelength() * wavelength() / (depth_ * depth_ * depth_); }
+
+double Stokes2::phase_at(const Vec3d& x, double t) const {
+  return k_ * (x[0] * std::cos(theta_) + x[1] * std::sin(theta_)) - omega_ * t + phi_;
+}
+
+double Stokes2::stretched(const Vec3d& x, double t) const { return wheeler(x[2], elevation(x, t), depth_, stretching_); }
+
+double Stokes2::elevation(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t), kd = k_ * depth_, s = std::sinh(kd);
+  return a_ * std::cos(th) + 0.25 * k_ * a_ * a_ * std::cosh(kd) * (2 + std::cosh(2 * kd)) / (s * s * s) * std::cos(2 * th);
+}
+
+Vec3d Stokes2::velocity(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t), z = std::max(stretched(x, t), -depth_), s = std::sinh(k_ * depth_);
+  const Profiles p = profiles(k_, z, depth_);
+  const double b = 0.75 * a_ * a_ * omega_ * k_ / (s * s * s * s);
+  const double uh = a_ * omega_ * p.cs * std::cos(th) + b * std::cosh(2 * k_ * (z + depth_)) * std::cos(2 * th);
+  const double w = a_ * omega_ * p.ss * std::sin(th) + b * std::sinh(2 * k_ * (z + depth_)) * std::sin(2 * th);
+  return {uh * std::cos(theta_), uh * std::sin(theta_), w};
+}
+
+Vec3d Stokes2::acceleration(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t), z = std::max(stretched(x, t), -depth_), kd = k_ * depth_, s = std::sinh(kd);
+  const Profiles p = profiles(k_, z, depth_);
+  const double b = 0.75 * a_ * a_ * omega_ * k_ / (s * s * s * s);
+  const double c2 = std::cosh(2 * k_ * (z + depth_)), s2 = std::sinh(2 * k_ * (z + depth_));
+  const double eta_t = a_ * omega_ * std::sin(th) +
+                       0.5 * omega_ * k_ * a_ * a_ * std::cosh(kd) * (2 + std::cosh(2 * kd)) / (s * s * s) * std::sin(2 * th);
+  const double zt = wheeler_rate(x[2], elevation(x, t), eta_t, depth_, stretching_);
+  const double ah = a_ * omega_ * omega_ * p.cs * std::sin(th) + 2 * omega_ * b * c2 * std::sin(2 * th) +
+                    (a_ * omega_ * k_ * p.ss * std::cos(th) + 2 * k_ * b * s2 * std::cos(2 * th)) * zt;
+  const double aw = -a_ * omega_ * omega_ * p.ss * std::cos(th) - 2 * omega_ * b * s2 * std::cos(2 * th) +
+                    (a_ * omega_ * k_ * p.cs * std::sin(th) + 2 * k_ * b * c2 * std::sin(2 * th)) * zt;
+  return {ah * std::cos(theta_), ah * std::sin(theta_), aw};
+}
+
+double Stokes2::dynamic_pressure(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t), z = std::max(stretched(x, t), -depth_), s = std::sinh(k_ * depth_);
+  const double a2 = 0.375 * a_ * a_ * omega_ / (s * s * s * s);
+  const double phi_t = -g_ * a_ * profiles(k_, z, depth_).cc * std::cos(th) -
+                       2 * omega_ * a2 * std::cosh(2 * k_ * (z + depth_)) * std::cos(2 * th);
+  const Vec3d u = velocity(x, t);
+  return -phi_t - 0.5 * u.squaredNorm() + a_ * a_ * omega_ * omega_ / (4 * s * s);
+}
+
+// ---- spectra and irregular seas ----
+
+namespace {
+
+double unscaled_spectrum(Spectrum spectrum, double omega, double wp, double gamma) {
+  if (omega <= 0) return 0;
+  const double r = wp / omega;
+  double s = std::pow(r, 5) * std::exp(-1.25 * r * r * r * r);
+  if (spectrum == Spectrum::jonswap) {
+    const double sigma = omega <= wp ? 0.07 : 0.09;
+    const double q = (omega - wp) / (sigma * wp);
+    s *= std::pow(gamma, std::exp(-0.5 * q * q));
+  }
+  return s;
+}
+
+/// m0 of the unscaled spectrum by Simpson's rule over (0.2, 12) wp (the rest is below 1e-7 of m0).
+double unscaled_m0(Spectrum spectrum, double wp, double gamma) {
+  const int n = 8000;
+  const double lo = 0.2 * wp, hi = 12 * wp, h = (hi - lo) / n;
+  double sum = unscaled_spectrum(spectrum, lo, wp, gamma) + unscaled_spectrum(spectrum, hi, wp, gamma);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * unscaled_spectrum(spectrum, lo + i * h, wp, gamma);
+  return sum * h / 3;
+}
+
+void check_sea(double hs, double tp, double gamma) {
+  require(hs >= 0 && std::isfinite(hs), "significant wave height must be >= 0 m");
+  require(tp > 0 && std::isfinite(tp), "peak period must be > 0 s");
+  require(gamma >= 1 && gamma <= 20, "JONSWAP peak enhancement gamma must be in [1, 20]");
+}
+
+}  // namespace
+
+double spectral_density(Spectrum spectrum, double omega, double hs, double tp, double gamma) {
+  return spectral_density(spectrum, std::vector<double>{omega}, hs, tp, gamma)[0];
+}
+
+std::vector<double> spectral_density(Spectrum spectrum, const std::vector<double>& omega, double hs, double tp,
+                                     double gamma) {
+  check_sea(hs, tp, gamma);
+  const double wp = 2 * pi / tp, scale = hs * hs / 16 / unscaled_m0(spectrum, wp, gamma);
+  std::vector<double> s(omega.size());
+  for (std::size_t i = 0; i < omega.size(); ++i) s[i] = scale * unscaled_spectrum(spectrum, omega[i], wp, gamma);
+  return s;
+}
+
+std::vector<WaveComponent> sea_state(Spectrum spectrum, double hs, double tp, double depth, int n, std::uint64_t seed,
+                                     double gamma, double direction, double omega_lo, double omega_hi, double g) {
+  check_sea(hs, tp, gamma);
+  require(depth > 0, "water depth must be > 0 m");
+  require(n >= 1 && n <= 100000, "number of wave components must be in [1, 100000]");
+  const double wp = 2 * pi / tp;
+  if (omega_lo <= 0) omega_lo = 0.5 * wp;
+  if (omega_hi <= 0) omega_hi = 3.0 * wp;
+  require(omega_hi > omega_lo, "the frequency range's upper end must lie above its lower end");
+  const double scale = hs * hs / 16 / unscaled_m0(spectrum, wp, gamma), dw = (omega_hi - omega_lo) / n;
+  std::mt19937_64 rng(seed);  // the engine's sequence is fixed by the standard; the mapping to [0, 2 pi) is ours
+  std::vector<WaveComponent> c(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double w = omega_lo + (i + 0.5) * dw;
+    const double u01 = double(rng() >> 11) * (1.0 / 9007199254740992.0);
+    c[i] = {std::sqrt(2 * scale * unscaled_spectrum(spectrum, w, wp, gamma) * dw), w, wavenumber(w, depth, g),
+            2 * pi * u01, direction};
+  }
+  return c;
+}
+
+Irregular::Irregular(std::vector<WaveComponent> components, double depth, Stretching stretching, double g)
+    : c_(std::move(components)), depth_(depth), g_(g), stretching_(stretching) {
+  require(depth > 0, "water depth must be > 0 m");
+  for (const auto& w : c_)
+    require(w.amplitude >= 0 && w.omega > 0 && w.wavenumber > 0, "wave components need amplitude >= 0, omega > 0, k > 0");
+}
+
+double Irregular::time_scale() const {
+  double wmax = 0;
+  for (const auto& w : c_) wmax = std::max(wmax, w.omega);
+  return wmax > 0 ? 2 * pi / wmax : 1.0;
+}
+
+double Irregular::elevation(const Vec3d& x, double t) const {
+  double eta = 0;
+  for (const auto& w : c_)
+    eta += w.amplitude * std::cos(w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) -
+                                  w.omega * t + w.phase);
+  return eta;
+}
+
+double Irregular::stretched(const Vec3d& x, double t) const { return wheeler(x[2], elevation(x, t), depth_, stretching_); }
+
+Vec3d Irregular::velocity(const Vec3d& x, double t) const {
+  const double z = stretched(x, t);
+  Vec3d u = Vec3d::Zero();
+  for (const auto& w : c_) {
+    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    const Profiles p = profiles(w.wavenumber, z, depth_);
+    const double uh = w.amplitude * w.omega * p.cs * std::cos(th);
+    u += Vec3d(uh * std::cos(w.direction), uh * std::sin(w.direction), w.amplitude * w.omega * p.ss * std::sin(th));
+  }
+  return u;
+}
+
+Vec3d Irregular::acceleration(const Vec3d& x, double t) const {
+  const double z = stretched(x, t);
+  Vec3d a = Vec3d::Zero(), dudz = Vec3d::Zero();  // du/dt at the stretched z, and du/dz'
+  double eta = 0, eta_t = 0;
+  for (const auto& w : c_) {
+    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    const Profiles p = profiles(w.wavenumber, z, depth_);
+    const double ah = w.amplitude * w.omega * w.omega * p.cs * std::sin(th);
+    a += Vec3d(ah * std::cos(w.direction), ah * std::sin(w.direction), -w.amplitude * w.omega * w.omega * p.ss * std::cos(th));
+    const double gh = w.amplitude * w.omega * w.wavenumber * p.ss * std::cos(th);
+    dudz += Vec3d(gh * std::cos(w.direction), gh * std::sin(w.direction),
+                  w.amplitude * w.omega * w.wavenumber * p.cs * std::sin(th));
+    eta += w.amplitude * std::cos(th);
+    eta_t += w.amplitude * w.omega * std::sin(th);
+  }
+  return a + dudz * wheeler_rate(x[2], eta, eta_t, depth_, stretching_);
+}
+
+double Irregular::dynamic_pressure(const Vec3d& x, double t) const {
+  const double z = stretched(x, t);
+  double p = 0;
+  for (const auto& w : c_) {
+    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    p += g_ * w.amplitude * profiles(w.wavenumber, z, depth_).cc * std::cos(th);
+  }
+  return p;
+}
+
+}  // namespace gw::waves

@@ -1,0 +1,265 @@
+"""Wave theories: the far-field solutions a small meshless domain is fed from (thesis §2.6, §3.9).
+
+Every wave is usable on its own, to plot or check it::
+
+    import greenwater as gw
+    w = gw.waves.Airy(height=0.2196, period=1.56, depth=1.5)
+    w.wavelength                        # m, from the dispersion relation (2.45)
+    w.elevation(points, t)              # (N,) m above the still-water level
+    w.velocity(points, t)               # (N, d) m/s
+    w.acceleration(points, t)           # (N, d) m/s^2, the local du/dt
+    w.dynamic_pressure(points, t)       # (N,) Pa, the pressure beyond hydrostatics, p + rho g z
+
+``points`` is an (N, d) array, d = 2 (x, z) or 3 (x, y, z): horizontal coordinates first, the last
+one up from the still-water level; the floor is at -depth. A regular wave travels along
+``direction`` (radians from +x, in the horizontal plane) with phase k x - omega t + phase, so
+eta = H/2 cos(phase) at x = 0, t = 0 when ``phase`` is 0 (a crest). SI units throughout.
+
+Theories: :class:`Airy` (linear, (2.43)-(2.47)), :class:`Stokes2` (second order), :class:`Irregular`
+(a linear sea from a JONSWAP or Pierson-Moskowitz spectrum, random phases from a seed, or from given
+components) and :class:`Current` (uniform). Above the still-water level linear kinematics are
+stretched by Wheeler's (2.48) unless ``stretching="none"``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from greenwater import _core
+
+__all__ = ["Airy", "Stokes2", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField"]
+
+_w = _core.waves
+STANDARD_GRAVITY = 9.80665
+STRETCHINGS = ("wheeler", "none")
+SPECTRA = ("jonswap", "pierson_moskowitz")
+
+
+def _positive(name: str, value, unit: str, allow_zero: bool = False) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number in {unit}, got {value!r}") from None
+    if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
+        raise ValueError(f"{name} must be {'>= 0' if allow_zero else '> 0'} {unit}, got {value!r}")
+    return v
+
+
+def _finite(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
+
+
+def _choice(name: str, value, options) -> str:
+    if value not in options:
+        raise ValueError(f"{name} must be one of {', '.join(map(repr, options))}, got {value!r}")
+    return value
+
+
+def wavenumber(omega: float, depth: float, gravity: float = STANDARD_GRAVITY) -> float:
+    """k with k tanh(k d) = omega^2 / g, eq. (2.45)."""
+    return _w.wavenumber(_positive("omega", omega, "rad/s"), _positive("depth", depth, "m"),
+                         _positive("gravity", gravity, "m/s^2"))
+
+
+def spectral_density(omega, hs: float, tp: float, spectrum: str = "jonswap", gamma: float = 3.3) -> np.ndarray:
+    """One-sided spectral density S(omega) in m^2 s, scaled so that m0 = hs^2 / 16.
+
+    JONSWAP with peak enhancement ``gamma`` (sigma 0.07 below the peak, 0.09 above) or
+    Pierson-Moskowitz (``gamma`` ignored)."""
+    _choice("spectrum", spectrum, SPECTRA)
+    w = np.asarray(omega, dtype=float)
+    g = 1.0 if spectrum == "pierson_moskowitz" else _positive("gamma", gamma, "")
+    s = _w.spectral_density(spectrum, w.ravel().tolist(), _positive("hs", hs, "m", True), _positive("tp", tp, "s"), g)
+    return np.asarray(s).reshape(w.shape)
+
+
+class WaveField:
+    """Common evaluation over (N, d) points; subclasses hold the compiled theory in ``_field``."""
+
+    _field = None
+    depth: float = math.inf
+
+    def _points(self, points) -> tuple[np.ndarray, int, bool]:
+        p = np.asarray(points, dtype=float)
+        single = p.ndim == 1
+        if single:
+            p = p[None, :]
+        if p.ndim != 2 or p.shape[1] not in (2, 3):
+            raise ValueError(f"points must be an (N, 2) or (N, 3) array (horizontal coordinates first, the last "
+                             f"one up), got shape {np.shape(points)}")
+        d = p.shape[1]
+        xyz = p if d == 3 else np.column_stack([p[:, 0], np.zeros(len(p)), p[:, 1]])
+        return np.ascontiguousarray(xyz), d, single
+
+    @staticmethod
+    def _vectors(v: np.ndarray, d: int, single: bool) -> np.ndarray:
+        out = v if d == 3 else v[:, [0, 2]]
+        return out[0] if single else out
+
+    def elevation(self, points, t: float) -> np.ndarray:
+        """Free-surface elevation (m) above the still-water level at the points' horizontal positions."""
+        x, _, single = self._points(points)
+        e = self._field.elevation(x, float(t))
+        return e[0] if single else e
+
+    def velocity(self, points, t: float) -> np.ndarray:
+        """Fluid velocity (m/s), one row per point, as many components as the points have."""
+        x, d, single = self._points(points)
+        return self._vectors(self._field.velocity(x, float(t)), d, single)
+
+    def acceleration(self, points, t: float) -> np.ndarray:
+        """Local acceleration du/dt (m/s^2) at fixed points."""
+        x, d, single = self._points(points)
+        return self._vectors(self._field.acceleration(x, float(t)), d, single)
+
+    def dynamic_pressure(self, points, t: float, density: float = 1000.0) -> np.ndarray:
+        """The pressure beyond hydrostatics, p + rho g z (Pa)."""
+        x, _, single = self._points(points)
+        p = _positive("density", density, "kg/m^3") * self._field.dynamic_pressure(x, float(t))
+        return p[0] if single else p
+
+
+class _Regular(WaveField):
+    _theory = None
+
+    def __init__(self, height: float, period: float, depth: float, direction: float = 0.0, phase: float = 0.0,
+                 stretching: str = "wheeler", gravity: float = STANDARD_GRAVITY):
+        name = type(self).__name__
+        self.height = _positive(f"{name}: height", height, "m", allow_zero=True)
+        self.period = _positive(f"{name}: period", period, "s")
+        self.depth = _positive(f"{name}: depth", depth, "m")
+        self.direction = _finite(f"{name}: direction", direction)
+        self.phase = _finite(f"{name}: phase", phase)
+        self.stretching = _choice(f"{name}: stretching", stretching, STRETCHINGS)
+        self.gravity = _positive(f"{name}: gravity", gravity, "m/s^2")
+        self._field = self._theory(self.height, self.period, self.depth, self.direction, self.phase, self.stretching,
+                                   self.gravity)
+
+    @property
+    def wavelength(self) -> float:
+        """m, from the linear dispersion relation (2.45)."""
+        return self._field.wavelength
+
+    @property
+    def wavenumber(self) -> float:
+        return self._field.wavenumber
+
+    @property
+    def phase_speed(self) -> float:
+        """lambda / T (m/s)."""
+        return self._field.phase_speed
+
+    @property
+    def steepness(self) -> float:
+        """H / lambda; Le Mehaute: linear theory is strictly valid below 0.0062, breaking near 0.142 tanh(kd)."""
+        return self.height / self.wavelength
+
+    def __repr__(self) -> str:
+        return (f"{type(self).__name__}(height={self.height:g}, period={self.period:g}, depth={self.depth:g}, "
+                f"wavelength={self.wavelength:.4g})")
+
+
+class Airy(_Regular):
+    """Linear regular wave, thesis (2.43)-(2.47): eta = H/2 cos(k x - omega t + phase)."""
+
+    _theory = _w.Airy
+
+
+class Stokes2(_Regular):
+    """Stokes second-order regular wave (Dean & Dalrymple 1991): sharper crests, flatter troughs, the
+    same crest-to-trough height H; the kinematics are the expansion's (``stretching="none"`` is the
+    default: the expansion holds up to the surface)."""
+
+    _theory = _w.Stokes2
+
+    def __init__(self, height: float, period: float, depth: float, direction: float = 0.0, phase: float = 0.0,
+                 stretching: str = "none", gravity: float = STANDARD_GRAVITY):
+        super().__init__(height, period, depth, direction, phase, stretching, gravity)
+
+    @property
+    def ursell(self) -> float:
+        """H lambda^2 / d^3; Stokes second order is meant for Ursell numbers below ~26."""
+        return self._field.ursell
+
+
+class Current(WaveField):
+    """A uniform current: no elevation, the same velocity everywhere."""
+
+    def __init__(self, velocity: Sequence[float]):
+        v = [_finite("Current: velocity", c) for c in np.atleast_1d(velocity)]
+        if len(v) not in (2, 3):
+            raise ValueError(f"Current: velocity must have 2 (u, w) or 3 (u, v, w) components, got {len(v)}")
+        self.velocity_vector = np.array(v)
+        u = v if len(v) == 3 else [v[0], 0.0, v[1]]
+        self._field = _w.UniformCurrent(*u)
+
+
+class Irregular(WaveField):
+    """A linear irregular sea: the superposition of components (§2.6.2), Wheeler-stretched by the total
+    elevation.
+
+    From a spectrum: ``Irregular(hs=, tp=, depth=, spectrum="jonswap", gamma=3.3, components=200,
+    seed=1)`` — frequencies equally spaced over ``frequency_range`` (rad/s; default 0.5 to 3 times
+    the peak), amplitudes sqrt(2 S(omega) d_omega), phases uniform from ``seed``. From given
+    components: :meth:`from_components`."""
+
+    def __init__(self, hs: float, tp: float, depth: float, spectrum: str = "jonswap", gamma: float = 3.3,
+                 components: int = 200, seed: int = 1, direction: float = 0.0,
+                 frequency_range: tuple[float, float] | None = None, stretching: str = "wheeler",
+                 gravity: float = STANDARD_GRAVITY):
+        self.hs = _positive("Irregular: hs", hs, "m", allow_zero=True)
+        self.tp = _positive("Irregular: tp", tp, "s")
+        self.depth = _positive("Irregular: depth", depth, "m")
+        self.spectrum = _choice("Irregular: spectrum", spectrum, SPECTRA)
+        self.gamma = 1.0 if spectrum == "pierson_moskowitz" else _positive("Irregular: gamma", gamma, "")
+        if not isinstance(components, (int, np.integer)) or not 1 <= components <= 100000:
+            raise ValueError(f"Irregular: components must be an integer in [1, 100000], got {components!r}")
+        if not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"Irregular: seed must be a non-negative integer, got {seed!r}")
+        lo, hi = (0.0, 0.0) if frequency_range is None else (
+            _positive("Irregular: frequency_range[0]", frequency_range[0], "rad/s"),
+            _positive("Irregular: frequency_range[1]", frequency_range[1], "rad/s"))
+        c = _w.sea_state(self.spectrum, self.hs, self.tp, self.depth, int(components), int(seed), self.gamma,
+                         _finite("Irregular: direction", direction), lo, hi,
+                         _positive("Irregular: gravity", gravity, "m/s^2"))
+        self._init(c, self.depth, stretching, gravity)
+
+    @classmethod
+    def from_components(cls, amplitude, omega, phase, depth: float, direction=0.0, stretching: str = "wheeler",
+                        gravity: float = STANDARD_GRAVITY) -> "Irregular":
+        """A sea from given components: amplitudes (m), angular frequencies (rad/s), phases (rad) and
+        directions (rad; one for all or one each)."""
+        self = cls.__new__(cls)
+        a, w, p = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (amplitude, omega, phase))
+        if not (a.shape == w.shape == p.shape) or a.ndim != 1:
+            raise ValueError("Irregular.from_components: amplitude, omega and phase need one entry per component")
+        d = np.broadcast_to(np.asarray(direction, dtype=float), a.shape)
+        self.depth = _positive("Irregular: depth", depth, "m")
+        g = _positive("Irregular: gravity", gravity, "m/s^2")
+        if np.any(w <= 0) or np.any(a < 0):
+            raise ValueError("Irregular.from_components: omega must be > 0 rad/s and amplitude >= 0 m")
+        k = [wavenumber(x, self.depth, g) for x in w]
+        self.hs, self.tp, self.spectrum, self.gamma = 4 * math.sqrt(0.5 * float(np.sum(a * a))), None, None, None
+        self._init({"amplitude": a.tolist(), "omega": w.tolist(), "wavenumber": k, "phase": p.tolist(),
+                    "direction": d.tolist()}, self.depth, stretching, g)
+        return self
+
+    def _init(self, c: dict, depth: float, stretching: str, gravity: float):
+        self.stretching = _choice("Irregular: stretching", stretching, STRETCHINGS)
+        self.components = {k: np.asarray(v) for k, v in c.items()}
+        self._field = _w.Irregular(c["amplitude"], c["omega"], c["wavenumber"], c["phase"], c["direction"], depth,
+                                   self.stretching, float(gravity))
+
+    @property
+    def m0(self) -> float:
+        """Variance of the elevation, sum a^2 / 2 (m^2)."""
+        return 0.5 * float(np.sum(self.components["amplitude"] ** 2))

@@ -1,0 +1,109 @@
+"""greenwater.waves as a user would call it: each theory alone, on (N, 2) and (N, 3) points, against
+the dispersion relation, its own surface conditions and the spectrum it was drawn from."""
+
+import math
+
+import numpy as np
+import pytest
+
+import greenwater as gw
+
+G = 9.80665
+
+
+def test_airy_wavelength_follows_the_dispersion_relation():
+    w = gw.waves.Airy(height=0.2196, period=1.56, depth=1.5)
+    k = 2 * math.pi / w.wavelength
+    assert G * k * math.tanh(k * 1.5) == pytest.approx((2 * math.pi / 1.56) ** 2, rel=1e-12)
+    assert w.wavelength == pytest.approx(3.75, abs=0.01)  # thesis table 5.5 #9
+    deep = gw.waves.Airy(height=0.1, period=2.0, depth=500.0)
+    assert deep.phase_speed == pytest.approx(G * 2.0 / (2 * math.pi), rel=1e-9)  # c = g T / 2 pi
+    assert gw.waves.wavenumber(2 * math.pi / 1.56, 1.5) == pytest.approx(k, rel=1e-12)
+
+
+def test_2d_points_are_the_vertical_plane_of_3d_ones():
+    w = gw.waves.Airy(height=0.1, period=1.4, depth=1.0)
+    x = np.linspace(0.0, w.wavelength, 7)
+    z = np.linspace(-0.9, 0.0, 7)
+    p2 = np.column_stack([x, z])
+    p3 = np.column_stack([x, np.full(7, 0.3), z])
+    assert w.elevation(p2, 0.4).shape == (7,)
+    assert w.velocity(p2, 0.4).shape == (7, 2)
+    assert w.velocity(p3, 0.4).shape == (7, 3)
+    np.testing.assert_allclose(w.velocity(p2, 0.4), w.velocity(p3, 0.4)[:, [0, 2]], atol=1e-14)
+    np.testing.assert_allclose(w.elevation(p2, 0.4), w.elevation(p3, 0.4), atol=1e-14)
+    assert w.velocity([0.0, -0.5], 0.0).shape == (2,)  # one point
+    # the crest is at x = 0 at t = 0, moving towards +x
+    assert w.elevation([0.0, 0.0], 0.0) == pytest.approx(0.05)
+    assert w.velocity([0.0, 0.0], 0.0)[0] > 0
+
+
+def test_surface_conditions():
+    w = gw.waves.Airy(height=0.1, period=1.4, depth=1.0)  # Wheeler-stretched by default
+    x = np.linspace(0.0, w.wavelength, 11)
+    eta = w.elevation(np.column_stack([x, np.zeros(11)]), 0.3)
+    surface = np.column_stack([x, eta])
+    # zero pressure on the actual surface: p + rho g z = rho g eta there
+    np.testing.assert_allclose(w.dynamic_pressure(surface, 0.3, density=1025.0), 1025.0 * G * eta, atol=1e-9)
+    # no flow through the floor
+    np.testing.assert_allclose(w.velocity(np.column_stack([x, np.full(11, -1.0)]), 0.3)[:, 1], 0.0, atol=1e-12)
+    # local acceleration = d u / dt at a point below the troughs
+    p = np.array([[0.3, -0.4]])
+    fd = (w.velocity(p, 0.3 + 1e-6) - w.velocity(p, 0.3 - 1e-6)) / 2e-6
+    np.testing.assert_allclose(w.acceleration(p, 0.3), fd, atol=1e-6)
+
+
+def test_stokes2_has_sharper_crests_and_the_same_height():
+    s = gw.waves.Stokes2(height=0.15, period=1.6, depth=1.5)
+    a = gw.waves.Airy(height=0.15, period=1.6, depth=1.5)
+    crest, trough = s.elevation([[0.0, 0.0], [s.wavelength / 2, 0.0]], 0.0)
+    assert crest - trough == pytest.approx(0.15, abs=1e-12)
+    assert crest > 0.075 > -trough
+    assert s.wavelength == pytest.approx(a.wavelength)
+    assert 0 < s.ursell < 26
+    assert s.steepness == pytest.approx(0.15 / s.wavelength)
+
+
+def test_irregular_sea_from_a_spectrum():
+    sea = gw.waves.Irregular(hs=0.1, tp=1.8, depth=1.5, spectrum="jonswap", gamma=3.3, components=150, seed=7)
+    assert 4 * math.sqrt(sea.m0) == pytest.approx(0.1, rel=0.01)
+    w = sea.components["omega"]
+    t = np.linspace(0.0, 2 * math.pi / (w[1] - w[0]), 40001)[:-1]  # one repeat period of the record
+    eta = np.array([sea.elevation([0.5, 0.0], ti) for ti in t[::20]])
+    assert np.var(eta) == pytest.approx(sea.m0, rel=0.05)
+    again = gw.waves.Irregular(hs=0.1, tp=1.8, depth=1.5, components=150, seed=7)
+    np.testing.assert_array_equal(again.components["phase"], sea.components["phase"])
+    other = gw.waves.Irregular(hs=0.1, tp=1.8, depth=1.5, components=150, seed=8)
+    assert not np.array_equal(other.components["phase"], sea.components["phase"])
+    # the density integrates to hs^2 / 16, PM as well
+    om = np.linspace(1e-3, 40.0, 200001)
+    for spectrum in ("jonswap", "pierson_moskowitz"):
+        s = gw.waves.spectral_density(om, hs=0.1, tp=1.8, spectrum=spectrum)
+        assert np.trapezoid(s, om) == pytest.approx(0.1 ** 2 / 16, rel=1e-3)
+
+
+def test_one_component_is_an_airy_wave_and_current_adds_nothing_else():
+    d = 1.5
+    one = gw.waves.Irregular.from_components(amplitude=[0.05], omega=[2 * math.pi / 1.6], phase=[0.3], depth=d)
+    airy = gw.waves.Airy(height=0.1, period=1.6, depth=d, phase=0.3)
+    p = np.array([[0.2, -0.3], [1.1, 0.02]])
+    np.testing.assert_allclose(one.velocity(p, 0.7), airy.velocity(p, 0.7), atol=1e-13)
+    np.testing.assert_allclose(one.elevation(p, 0.7), airy.elevation(p, 0.7), atol=1e-14)
+    c = gw.waves.Current([0.4, 0.0])
+    np.testing.assert_allclose(c.velocity(p, 3.0), [[0.4, 0.0], [0.4, 0.0]])
+    np.testing.assert_allclose(c.elevation(p, 3.0), 0.0)
+
+
+@pytest.mark.parametrize("make, field", [
+    (lambda: gw.waves.Airy(height=-0.1, period=1.0, depth=1.0), "Airy: height"),
+    (lambda: gw.waves.Airy(height=0.1, period=0.0, depth=1.0), "Airy: period"),
+    (lambda: gw.waves.Stokes2(height=0.1, period=1.0, depth="deep"), "Stokes2: depth"),
+    (lambda: gw.waves.Airy(height=0.1, period=1.0, depth=1.0, stretching="linear"), "Airy: stretching"),
+    (lambda: gw.waves.Irregular(hs=0.1, tp=1.0, depth=1.0, spectrum="bretschneider"), "Irregular: spectrum"),
+    (lambda: gw.waves.Irregular(hs=0.1, tp=1.0, depth=1.0, components=0), "Irregular: components"),
+    (lambda: gw.waves.Current([1.0]), "Current: velocity"),
+    (lambda: gw.waves.Airy(height=0.1, period=1.0, depth=1.0).velocity(np.zeros((3, 4)), 0.0), "points"),
+])
+def test_bad_input_names_the_field(make, field):
+    with pytest.raises(ValueError, match=field):
+        make()
