@@ -54,6 +54,7 @@ add_library(greenwater_core STATIC
   cpp/src/solver/pressure_equation.cpp
   cpp/src/solver/pressure_solve.cpp
   cpp/src/solver/pressure_sources.cpp
+  cpp/src/solver/relaxation.cpp
   cpp/src/solver/sampling.cpp
   cpp/src/solver/settling.cpp
   cpp/src/solver/time_step.cpp

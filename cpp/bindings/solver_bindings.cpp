@@ -219,6 +219,42 @@ void bind(py::module_& m, const std::string& suffix) {
           "of the coupling (< 0: automatic), surface_loads: moved by the load over its geometry (else over its boundary "
           "points)")
       .def(
+          "add_relaxation_zone",
+          [](S& s, const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi, int axis,
+             int outer_side, const std::string& weighting, double beta, const std::string& target,
+             const py::object& field, const std::vector<double>& origin, bool velocity, bool source, double rate) {
+            RelaxationZone<Dim> z;
+            z.name = name;
+            if (lo.size() != Dim || hi.size() != Dim || origin.size() != Dim)
+              throw py::value_error("relaxation zone '" + name + "': min, max and origin need " + std::to_string(Dim) +
+                                    " components");
+            for (int a = 0; a < Dim; ++a) {
+              z.lo[a] = lo[a];
+              z.hi[a] = hi[a];
+              z.field_origin[a] = origin[a];
+            }
+            z.axis = axis;
+            z.outer_side = outer_side;
+            if (weighting == "exponential") z.weighting = RelaxationWeighting::exponential;
+            else if (weighting == "spiky") z.weighting = RelaxationWeighting::spiky;
+            else if (weighting == "bell") z.weighting = RelaxationWeighting::bell;
+            else throw py::value_error("relaxation zone '" + name + "': weighting must be exponential, spiky or bell");
+            z.beta = beta;
+            if (target == "far_field") z.target = RelaxationTarget::far_field;
+            else if (target == "outgoing") z.target = RelaxationTarget::outgoing;
+            else throw py::value_error("relaxation zone '" + name + "': target must be far_field or outgoing");
+            if (!field.is_none()) z.field = field.cast<std::shared_ptr<waves::WaveField>>();
+            z.velocity = velocity;
+            z.source = source;
+            z.rate = rate;
+            return s.add_relaxation_zone(std::move(z));
+          },
+          py::arg("name"), py::arg("min"), py::arg("max"), py::arg("axis"), py::arg("outer_side"), py::arg("weighting"),
+          py::arg("beta"), py::arg("target"), py::arg("field"), py::arg("origin"), py::arg("velocity"), py::arg("source"), py::arg("rate") = 0.0,
+          "A relaxation zone (relaxation_zone.hpp, (3.101)): the box min-max whose outer face is at max[axis] "
+          "(outer_side +1) or min[axis] (-1); target far_field (field: a _core.waves.WaveField, None: still water, "
+          "evaluated at x - origin) or outgoing")
+      .def(
           "set_gravity",
           [](S& s, const py::array& g) { s.set_gravity(points_of<Dim, Real>(g.attr("reshape")(1, Dim), "gravity")[0]); },
           py::arg("gravity"), "The body force per unit mass from the next step on (a tank's own frame: g - a_tank)")

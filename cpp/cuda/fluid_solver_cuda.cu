@@ -29,6 +29,7 @@
 #include "../src/solver/pressure_equation.cpp"
 #include "../src/solver/pressure_solve.cpp"
 #include "../src/solver/pressure_sources.cpp"
+#include "../src/solver/relaxation.cpp"
 #include "../src/solver/sampling.cpp"
 #include "../src/solver/settling.cpp"
 #include "../src/solver/time_step.cpp"

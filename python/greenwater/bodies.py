@@ -149,8 +149,9 @@ def default_centre(patches) -> np.ndarray:
     return 0.5 * (v.min(axis=0) + v.max(axis=0))
 
 
-def prescribed_motion(d: int, body: dict, centre):
-    """The core law (_core.PrescribedMotion{d}) of a validated case body (case["bodies"][NAME])."""
+def prescribed_motion(d: int, body: dict, centre, end: float = 600.0):
+    """The core law (_core.PrescribedMotion{d}) of a validated case body (case["bodies"][NAME]);
+    ``end``: how far a wavemaker's motion table reaches (s)."""
     law = getattr(_core, f"PrescribedMotion{d}")(np.asarray(centre, float).tolist())
     if body.get("velocity"):
         t = [r[0] for r in body["velocity"]]
@@ -164,6 +165,13 @@ def prescribed_motion(d: int, body: dict, centre):
         axis = np.radians(np.asarray(osc["axis"], float))  # appendix J: the axis's magnitude in degrees
         law.set_oscillation(list(map(float, osc["direction"])), float(axis) if d == 2 else axis.tolist(),
                             float(osc["period"]), float(osc["damping"]))
+    wm = body.get("wavemaker")
+    if wm:  # a piston or flap: its Biesel stroke as a motion table (greenwater.waves)
+        from greenwater import waves
+        table = waves.wavemaker_motion(wm["type"], wm["height"], wm["period"], wm["depth"], end,
+                                       ramp_periods=wm["ramp"], dimensions=d, direction=np.radians(wm["direction"]))
+        law.set_motion_table(table["time"].tolist(), table["displacement"],
+                             table["angle"] if d == 2 else table["angle"])
     table = body.get("motion")
     if table:
         t = np.asarray(table["time"], float)

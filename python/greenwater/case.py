@@ -126,6 +126,23 @@ statistics.event_threshold         Pa: a probe's impact event is where its press
 output.checkpoint_interval         simulated seconds between checkpoints (checkpoint_NNNNN.npz in the
                                    results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
+waves                              the far field relaxation zones take as target (greenwater.waves):
+                                   theory "airy" | "stokes2" (height, period, depth) | "irregular" (hs,
+                                   tp, depth, spectrum "jonswap" | "pierson_moskowitz" ["jonswap"], gamma
+                                   [3.3], components [200], seed [1]) | "current" (velocity, a d-vector);
+                                   still_water_level: the case's vertical coordinate of the still-water
+                                   level (required); origin: where the phase is counted from, a
+                                   horizontal (d-1)-vector or, in 2D, a number [0]; direction and phase
+                                   in degrees [0]; stretching "wheeler" | "none" [airy, irregular:
+                                   "wheeler"; stokes2: "none"]
+relaxation_zones.NAME              a box in which the fluid velocity is blended with a target by (3.101):
+                                   min, max (d-vectors); outer, the face where the target is imposed
+                                   fully ("-x" | "+x" | "-y" | "+y" | "-z" | "+z"); target "waves" (the
+                                   waves section) | "still" (u = 0: an absorbing zone) | "outgoing"
+                                   (normal outflow only, in front of an open boundary); weighting
+                                   "exponential" (3.102) | "spiky" (3.103) | "bell" ["exponential"];
+                                   beta [3.5]; velocity [true]; source: also blend the pressure
+                                   equation's source with 0 [false]
 probes                             pressure probes, list of d-points [[]]
 wave_probes                        free-surface elevation along the vertical (last coordinate)
                                    line through each point, list of d-points [[]]
@@ -165,6 +182,13 @@ motion             a motion table, {"file": CSV path relative to the case file, 
                    reference point (d columns) and optionally the angle (2D: 1 column about z;
                    3D: 3 columns of a rotation vector); a header line is allowed; values are
                    taken relative to those at t = 0 and interpolated by cubic Hermite splines
+wavemaker          a piston or flap wavemaker (appendix H) moved to make regular waves of a height
+                   and period far from it, its stroke from Biesel's transfer function
+                   (greenwater.waves.piston_stroke, flap_stroke): {"type": "piston" | "flap",
+                   "height": m, "period": s, "depth": the water depth, m (all required), "ramp":
+                   periods over which the stroke grows from 0 [2], "direction": degrees from +x
+                   (3D) [0], "hinge": the flap's hinge point, a d-point on the floor (flap:
+                   required)}; the piston moves along the direction, the flap's top along it first
 =================  ============================================================================
 
 frame              the frame the body's case is solved in: "inertial" (its walls move) | "body"
@@ -218,9 +242,14 @@ CASE_DEFAULTS = {
     "patch": {"type": REQUIRED, "geometry": REQUIRED, "translate": "zeros", "rotate": None,
               "wall": "no_slip", "wall_velocity": "zeros", "probes": [], "body": None,
               "centre_of_gravity": None, "velocity": None, "angular_velocity": None, "oscillation": None,
-              "motion": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
+              "motion": None, "wavemaker": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
               "initial_velocity": None, "initial_angular_velocity": None, "degrees_of_freedom": None,
               "added_mass": "auto", "loads": "surface"},
+    "waves": {"theory": REQUIRED, "still_water_level": REQUIRED, "origin": None, "height": None, "period": None,
+              "depth": None, "direction": 0.0, "phase": 0.0, "stretching": None, "hs": None, "tp": None,
+              "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None},
+    "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
+                        "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
 
 #: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
@@ -234,20 +263,26 @@ _GEOMETRY_FIELDS = {"polyline": ("points", "closed"), "triangle": ("points",), "
                     "box": ("min", "max"), "mesh": ("file", "scale")}
 _POINT_COUNTS = {"triangle": 3, "quad": 4}
 #: The patch fields that move a body.
-MOTION_FIELDS = ("velocity", "angular_velocity", "oscillation", "motion")
+MOTION_FIELDS = ("velocity", "angular_velocity", "oscillation", "motion", "wavemaker")
 #: The patch fields of a free body (moved by its loads, greenwater/solver/free_body.hpp).
 FREE_FIELDS = ("mass", "density", "inertia", "initial_velocity", "initial_angular_velocity", "degrees_of_freedom",
                "added_mass", "loads")
 #: The names of the degrees of freedom, translations then rotations.
 DEGREES_OF_FREEDOM = {2: ("x", "y", "rz"), 3: ("x", "y", "z", "rx", "ry", "rz")}
 _UNSUPPORTED = {
-    "tank": "open boundaries are not supported yet; remove the field",
+    "tank": ("open boundaries are not supported yet; remove the field (an absorbing relaxation zone, "
+             "relaxation_zones.NAME.target \"still\", in front of a wall takes outgoing waves out)"),
     "lambda_v": "removed: the wall-normal velocity feedback (3.74) was measured no better than (3.75) with lambda_b alone; delete the field",
     "take_back": 'replaced by reordering.velocity: "keep" (the default), "take_back" (what true meant) or "projection"',
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
              "free_surface", "divergence_damping", "output", "statistics")
-_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes")
+_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes", "waves", "relaxation_zones")
+#: waves.theory -> the fields it needs
+WAVE_THEORIES = {"airy": ("height", "period", "depth"), "stokes2": ("height", "period", "depth"),
+                 "irregular": ("hs", "tp", "depth"), "current": ("velocity",)}
+#: relaxation_zones.NAME.outer -> (axis, side)
+OUTER_FACES = {"-x": (0, -1), "+x": (0, 1), "-y": (1, -1), "+y": (1, 1), "-z": (2, -1), "+z": (2, 1)}
 
 
 class CaseError(ValueError):
@@ -442,13 +477,13 @@ class _Validator:
         pts = [self.vector(f"{path}[{i}]", p) for i, p in enumerate(x)]
         return None if None in pts else pts
 
-    def section(self, path, raw, checks, extra=(), unsupported=(), satisfied=()):
+    def section(self, path, raw, checks, extra=(), unsupported=(), satisfied=(), defaults_key=None):
         """Checks the fields of one object: ``checks`` maps field -> function(path, value).
 
         ``extra`` fields are allowed but left to the caller, as are the required ``satisfied`` ones.
         Returns the checked fields with defaults filled in, and the raw object ({} if it is not one).
         """
-        defaults = CASE_DEFAULTS[path]
+        defaults = CASE_DEFAULTS[path if defaults_key is None else defaults_key]
         given = self.obj(path, raw, tuple(defaults) + tuple(extra), unsupported)
         out = {}
         for key, default in defaults.items():
@@ -555,9 +590,73 @@ class _Validator:
         case["probes"] = probes
         case["probe_names"] = names
         case["probe_patches"] = owners  # the patch a probe is fixed to (it moves with its body), or None
+        case["waves"] = self.waves(raw["waves"]) if "waves" in raw else None
+        case["relaxation_zones"] = self.relaxation_zones(raw.get("relaxation_zones", {}), case["waves"])
         case["wave_probes"] = self.points("wave_probes", raw.get("wave_probes", [])) or []
         case["wave_probe_names"] = [f"w{i}" for i in range(len(case["wave_probes"]))]
         return case
+
+    def waves(self, raw):
+        out, given = self.section("waves", raw, {
+            "theory": lambda p, x: self.choice(p, x, tuple(WAVE_THEORIES)),
+            "still_water_level": lambda p, x: self.number(p, x, unit="m"),
+            "origin": self.wave_origin,
+            "height": lambda p, x: self.number(p, x, ge=0, unit="m"),
+            "period": lambda p, x: self.number(p, x, gt=0, unit="s"),
+            "depth": lambda p, x: self.number(p, x, gt=0, unit="m"),
+            "direction": lambda p, x: self.number(p, x, unit="degrees"),
+            "phase": lambda p, x: self.number(p, x, unit="degrees"),
+            "stretching": lambda p, x: self.choice(p, x, ("wheeler", "none")),
+            "hs": lambda p, x: self.number(p, x, ge=0, unit="m"),
+            "tp": lambda p, x: self.number(p, x, gt=0, unit="s"),
+            "spectrum": lambda p, x: self.choice(p, x, ("jonswap", "pierson_moskowitz")),
+            "gamma": lambda p, x: self.number(p, x, ge=1, le=20),
+            "components": lambda p, x: self.number(p, x, ge=1, le=100000, integer=True),
+            "seed": lambda p, x: self.number(p, x, ge=0, integer=True),
+            "velocity": self.vector,
+        })
+        theory = out.get("theory")
+        if theory in WAVE_THEORIES:
+            for key in WAVE_THEORIES[theory]:
+                if key not in given:
+                    self.error(f"waves.{key}", f"required for theory \"{theory}\"; add it")
+        if out.get("origin") is None:
+            out["origin"] = [0.0] * (self.d - 1)
+        return out
+
+    def wave_origin(self, path, x):
+        v = [x] if self.d == 2 and isinstance(x, (int, float)) and not isinstance(x, bool) else x
+        if not isinstance(v, list) or len(v) != self.d - 1 or not all(
+                isinstance(c, (int, float)) and not isinstance(c, bool) and math.isfinite(c) for c in v):
+            self.error(path, f"expected the horizontal coordinates of the waves' origin ({self.d - 1} number"
+                             f"{'s' if self.d > 2 else ''}), got {_show(x)}")
+            return None
+        return [float(c) for c in v]
+
+    def relaxation_zones(self, raw, waves):
+        if not isinstance(raw, dict):
+            self.error("relaxation_zones", f"expected an object {{\"name\": {{...}}, ...}}, got {_show(raw)}")
+            return {}
+        faces = tuple(f for f in OUTER_FACES if OUTER_FACES[f][0] < self.d)
+        out = {}
+        for name, z in raw.items():
+            path = f"relaxation_zones.{name}"
+            zone, _ = self.section(path, z, {
+                "min": self.vector, "max": self.vector,
+                "outer": lambda p, x: self.choice(p, x, faces),
+                "target": lambda p, x: self.choice(p, x, ("waves", "still", "outgoing")),
+                "weighting": lambda p, x: self.choice(p, x, ("exponential", "spiky", "bell")),
+                "beta": lambda p, x: self.number(p, x, gt=0),
+                "rate": lambda p, x: None if x is None else self.number(p, x, ge=0, unit="1/s"),
+                "velocity": self.boolean, "source": self.boolean,
+            }, defaults_key="relaxation_zone")
+            if zone.get("min") is not None and zone.get("max") is not None and not all(
+                    a < b for a, b in zip(zone["min"], zone["max"])):
+                self.error(f"{path}.max", "must exceed min along every axis")
+            if zone.get("target") == "waves" and waves is None:
+                self.error(f"{path}.target", "\"waves\" needs a waves section (the far field); add one or use \"still\"")
+            out[name] = zone
+        return out
 
     def name(self, path, x):
         x = self.string(path, x)
@@ -713,6 +812,7 @@ class _Validator:
             "angular_velocity": lambda p, x: None if x is None else self.rate_table(p, x, angular=True),
             "oscillation": lambda p, x: None if x is None else self.oscillation(p, x),
             "motion": lambda p, x: None if x is None else self.motion_table(p, x),
+            "wavemaker": lambda p, x: None if x is None else self.wavemaker(p, x),
             "frame": lambda p, x: self.choice(p, x, ("inertial", "body")),
             "mass": lambda p, x: None if x is None else self.number(p, x, gt=0, unit="kg" + ("/m" if self.d == 2 else "")),
             "density": lambda p, x: None if x is None else self.number(p, x, gt=0, unit="kg/m^3"),
@@ -805,6 +905,31 @@ class _Validator:
             self.error(f"{path}.period", "required field is missing (the oscillation's period, s)")
         return out
 
+    def wavemaker(self, path, x):
+        x = self.obj(path, x, ("type", "height", "period", "depth", "ramp", "direction", "hinge"))
+        if x is None:
+            return None
+        out = {"type": None, "height": None, "period": None, "depth": None, "ramp": 2.0, "direction": 0.0, "hinge": None}
+        for key in ("type", "height", "period", "depth"):
+            if key not in x:
+                self.error(f"{path}.{key}", "required field is missing")
+        if "type" in x:
+            out["type"] = self.choice(f"{path}.type", x["type"], ("piston", "flap"))
+        if "height" in x:
+            out["height"] = self.number(f"{path}.height", x["height"], ge=0, unit="m")
+        for key, unit in (("period", "s"), ("depth", "m")):
+            if key in x:
+                out[key] = self.number(f"{path}.{key}", x[key], gt=0, unit=unit)
+        if "ramp" in x:
+            out["ramp"] = self.number(f"{path}.ramp", x["ramp"], ge=0, unit="periods")
+        if "direction" in x:
+            out["direction"] = self.number(f"{path}.direction", x["direction"], unit="degrees")
+        if "hinge" in x:
+            out["hinge"] = self.vector(f"{path}.hinge", x["hinge"])
+        elif out["type"] == "flap":
+            self.error(f"{path}.hinge", "required for a flap: the point on the floor it turns about")
+        return out
+
     def motion_table(self, path, x):
         """{"file": CSV, "angles": "degrees" | "radians"} (or the file name alone), read here."""
         if isinstance(x, str):
@@ -890,6 +1015,11 @@ class _Validator:
                     self.error(f"patches.{name}.centre_of_gravity", f"body {body!r} has another centre_of_gravity on "
                                                                    "another of its patches; give it once")
                 b["centre_of_gravity"] = p["centre_of_gravity"]
+            wm = p.get("wavemaker")
+            if wm and wm.get("type") == "flap" and wm.get("hinge") is not None:
+                if p.get("centre_of_gravity") is not None and p["centre_of_gravity"] != wm["hinge"]:
+                    self.error(f"patches.{name}.centre_of_gravity", "a flap turns about its hinge; remove the field")
+                b["centre_of_gravity"] = wm["hinge"]
             if moving:
                 if b["source"] is not None:
                     self.error(f"patches.{name}.{moving[0]}", f"body {body!r} already has its motion from patch "

@@ -7,6 +7,8 @@
     greenwater bench solver [--sizes ...]                  flow-solver point-steps/s and phase breakdown
     greenwater run CASE.json [--output DIR] [--until T]    run a case file (progress bar, results folder)
     greenwater validate CASE|all [--quick] [--output DIR]  flow-solver validation cases and their charts
+    greenwater waves reflection PROBES.csv --probes A B C --positions XA XB XC --depth D
+                                                           incident and reflected waves (Mansard & Funke)
     greenwater info                                        version, backends, threads
 """
 
@@ -80,13 +82,17 @@ def _main(argv: list[str] | None = None) -> int:
         from greenwater.run_case import main as run_main
 
         return run_main(argv[1:])
+    if argv[0] == "waves":
+        from greenwater.wave_analysis import main as waves_main
+
+        return waves_main(argv[1:])
     if argv[0] == "info":
         import greenwater
 
         print(json.dumps(greenwater.build_info(), indent=2))
         return 0
     if argv[0] not in _COMMANDS:
-        print(f"greenwater: unknown command {argv[0]!r}; choose one of: run, validate, {', '.join(_COMMANDS)}, info", file=sys.stderr)
+        print(f"greenwater: unknown command {argv[0]!r}; choose one of: run, validate, {', '.join(_COMMANDS)}, waves, info", file=sys.stderr)
         return 2
     return _run(argv[0], argv[1:])
 

@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 
-from greenwater import _core
+from greenwater import _core, waves
 from greenwater.case import CaseError, load_case, validate_case
 from greenwater.bodies import (BODY_COLUMNS, Body, default_centre, fastest_wall_speed, free_body_properties,
                                prescribed_motion, world_vertices)
@@ -200,7 +200,7 @@ class Simulation:
                 continue
             centre = b["centre_of_gravity"] or default_centre(specs).tolist()
             try:
-                laws[bname] = (centre, prescribed_motion(d, b, centre))
+                laws[bname] = (centre, prescribed_motion(d, b, centre, (c["end_time"] or 600.0) + 1.0))
             except ValueError as e:
                 raise CaseError([f"patches.{b['source']}: {e}"]) from None
             speed = fastest_wall_speed(laws[bname][1], d, world_vertices(specs), centre, c["end_time"] or 10.0)
@@ -250,6 +250,20 @@ class Simulation:
                 raise CaseError([f"patches.{b['source']}: {e}"]) from None
             self.bodies[bname] = Body(self, index, bname, b["patches"], centre,
                                       frame_law=law if b["frame"] == "body" else None)
+        # the far field and the relaxation zones that blend the flow into it (§3.9.4)
+        g = float(np.linalg.norm(c["gravity"])) or waves.STANDARD_GRAVITY
+        #: the case's far field (a greenwater.waves wave), None without a waves section
+        self.far_field = waves.from_case(c["waves"], gravity=g) if c["waves"] else None
+        self.relaxation_zones = {}
+        for zname, z in c["relaxation_zones"].items():
+            target = self.far_field if z["target"] == "waves" else z["target"]
+            w = c["waves"] or {}
+            try:
+                self.add_relaxation_zone(zname, z["min"], z["max"], z["outer"], target, weighting=z["weighting"],
+                                         beta=z["beta"], rate=z["rate"], velocity=z["velocity"], source=z["source"],
+                                         still_water_level=w.get("still_water_level"), origin=w.get("origin"))
+            except ValueError as e:
+                raise CaseError([f"relaxation_zones.{zname}: {e}"]) from None
         # the initial fill settled into the gaps at walls the lattice is not aligned with (fluid.settle)
         #: steps of settling before t = 0, and the largest offset of a near-wall point from Delta/2
         #: (spacings): 0 where every wall stands Delta/2 off the lattice
@@ -283,6 +297,49 @@ class Simulation:
         self.wall_seconds = 0.0
         self.finished = False
         self._sample()
+
+    def add_relaxation_zone(self, name: str, min, max, outer: str, target="still", weighting: str = "exponential",
+                            beta: float = 3.5, rate: float | None = None, velocity: bool = True, source: bool = False,
+                            still_water_level: float | None = None, origin=None) -> None:
+        """A relaxation zone (thesis §3.9.4): in the box min-max the fluid velocity after each momentum
+        step becomes alpha u + (1 - alpha) u_target (3.101), alpha from 1 at the inner face to 0 at
+        the ``outer`` one ("-x", "+x", "-y", "+y", "-z", "+z") by ``weighting`` "exponential" (3.102),
+        "spiky" (3.103) or "bell".
+
+        ``target``: "still" (u = 0, an absorbing zone), "outgoing" (only the outflow normal to the
+        outer face, in front of an open boundary) or a greenwater.waves wave, evaluated at the case
+        point minus (origin, still_water_level) — origin the horizontal coordinates of the wave's
+        phase origin [0]. ``rate`` (1/s): a sponge instead, blending by exp(-rate (1 - alpha) dt) each
+        step, so that its damping does not depend on the step [None: (3.101) once per step].
+        ``source``: also blend the pressure equation's source with 0."""
+        from greenwater.case import OUTER_FACES
+        d = self.dimensions
+        if outer not in OUTER_FACES or OUTER_FACES[outer][0] >= d:
+            raise ValueError(f"outer must be one of {', '.join(f for f in OUTER_FACES if OUTER_FACES[f][0] < d)}, "
+                             f"got {outer!r}")
+        axis, side = OUTER_FACES[outer]
+        field, kind, shift = None, "far_field", [0.0] * d
+        if isinstance(target, waves.WaveField):
+            if still_water_level is None:
+                raise ValueError("a wave target needs still_water_level (the case's vertical coordinate of the "
+                                 "still-water level)")
+            field = target._field
+            shift = [*(list(np.atleast_1d(origin).astype(float)) if origin is not None else [0.0] * (d - 1)),
+                     float(still_water_level)]
+            if len(shift) != d:
+                raise ValueError(f"origin must have {d - 1} horizontal coordinate(s)")
+        elif target == "outgoing":
+            kind = "outgoing"
+        elif target != "still":
+            raise ValueError(f"target must be \"still\", \"outgoing\" or a greenwater.waves wave, got {target!r}")
+        lo, hi = (np.asarray(v, float).reshape(-1) for v in (min, max))
+        if lo.shape != (d,) or hi.shape != (d,):
+            raise ValueError(f"min and max must have {d} coordinates")
+        self._solver.add_relaxation_zone(name, lo.tolist(), hi.tolist(), axis, side, weighting, float(beta), kind,
+                                         field, shift, bool(velocity), bool(source), float(rate or 0.0))
+        self.relaxation_zones[name] = {"min": lo.tolist(), "max": hi.tolist(), "outer": outer,
+                                       "target": target if isinstance(target, str) else "waves",
+                                       "weighting": weighting, "beta": float(beta), "rate": rate}
 
     # ---- state ------------------------------------------------------------------------------------------
     @property

@@ -30,7 +30,7 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Airy", "Stokes2", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField"]
+__all__ = ["Airy", "Stokes2", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
 
 _w = _core.waves
 STANDARD_GRAVITY = 9.80665
@@ -263,3 +263,76 @@ class Irregular(WaveField):
     def m0(self) -> float:
         """Variance of the elevation, sum a^2 / 2 (m^2)."""
         return 0.5 * float(np.sum(self.components["amplitude"] ** 2))
+
+
+def from_case(spec: dict, gravity: float = STANDARD_GRAVITY) -> WaveField:
+    """The wave of a validated case's ``waves`` section (greenwater.case; angles there in degrees)."""
+    theory = spec["theory"]
+    if theory == "current":
+        return Current(spec["velocity"])
+    common = {"depth": spec["depth"], "direction": math.radians(spec["direction"]), "gravity": gravity}
+    if spec["stretching"] is not None:
+        common["stretching"] = spec["stretching"]
+    if theory == "irregular":
+        return Irregular(hs=spec["hs"], tp=spec["tp"], spectrum=spec["spectrum"], gamma=spec["gamma"],
+                         components=spec["components"], seed=spec["seed"], **common)
+    cls = {"airy": Airy, "stokes2": Stokes2}[theory]
+    return cls(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]), **common)
+
+
+# ---- wavemakers (appendix H): Biesel's transfer functions -------------------------------------------
+
+def piston_stroke(height: float, period: float, depth: float, gravity: float = STANDARD_GRAVITY) -> float:
+    """Full stroke S (m) of a piston wavemaker that makes regular waves of height H far from it:
+    H / S = 2 (cosh 2kd - 1) / (sinh 2kd + 2kd) (Biesel; Dean & Dalrymple 1991, §6.3)."""
+    k = wavenumber(2 * math.pi / _positive("period", period, "s"), depth, gravity)
+    kd = k * depth
+    return _positive("height", height, "m", True) / (2 * (math.cosh(2 * kd) - 1) / (math.sinh(2 * kd) + 2 * kd))
+
+
+def flap_stroke(height: float, period: float, depth: float, gravity: float = STANDARD_GRAVITY) -> float:
+    """Full stroke S (m) at the still-water level of a flap hinged at the floor:
+    H / S = 4 sinh(kd) / (kd) (kd sinh kd - cosh kd + 1) / (sinh 2kd + 2kd) (Biesel)."""
+    k = wavenumber(2 * math.pi / _positive("period", period, "s"), depth, gravity)
+    kd = k * depth
+    ratio = 4 * math.sinh(kd) / kd * (kd * math.sinh(kd) - math.cosh(kd) + 1) / (math.sinh(2 * kd) + 2 * kd)
+    return _positive("height", height, "m", True) / ratio
+
+
+def ramp(t, duration: float):
+    """The wavemaker's start, 0 -> 1 as (1 - cos(pi t / duration)) / 2 over ``duration`` (s), then 1."""
+    t = np.asarray(t, float)
+    if duration <= 0:
+        return np.ones_like(t)
+    return np.where(t >= duration, 1.0, 0.5 * (1 - np.cos(np.pi * np.clip(t, 0, duration) / duration)))
+
+
+def wavemaker_motion(kind: str, height: float, period: float, depth: float, end: float, ramp_periods: float = 2.0,
+                     dimensions: int = 2, direction: float = 0.0, hinge_depth: float | None = None,
+                     samples_per_period: int = 64, gravity: float = STANDARD_GRAVITY) -> dict:
+    """The motion table {"time", "displacement" (N, d), "angle" (N,) or (N, 3) radians} of a piston
+    (translation along ``direction``, radians from +x) or a flap (rotation about its hinge,
+    ``hinge_depth`` below the still-water level [depth]; the top moves along +direction first) that
+    makes waves of height H and period T, ramped in over ``ramp_periods`` periods."""
+    _choice("wavemaker type", kind, ("piston", "flap"))
+    T = _positive("period", period, "s")
+    w = 2 * math.pi / T
+    t = np.arange(0.0, float(end) + T, T / samples_per_period)
+    r = ramp(t, ramp_periods * T)
+    d = dimensions
+    disp = np.zeros((len(t), d))
+    angle = np.zeros(len(t)) if d == 2 else np.zeros((len(t), 3))
+    if kind == "piston":
+        x = 0.5 * piston_stroke(height, T, depth, gravity) * r * np.sin(w * t)
+        disp[:, 0] = x * math.cos(direction)
+        if d == 3:
+            disp[:, 1] = x * math.sin(direction)
+    else:
+        dh = depth if hinge_depth is None else _positive("hinge_depth", hinge_depth, "m")
+        theta = -np.arctan(0.5 * flap_stroke(height, T, depth, gravity) / dh) * r * np.sin(w * t)
+        if d == 2:
+            angle = theta
+        else:  # about the horizontal axis (-sin, cos, 0) normal to the direction: the top moves along +direction
+            angle[:, 0] = theta * math.sin(direction)
+            angle[:, 1] = -theta * math.cos(direction)
+    return {"time": t, "displacement": disp, "angle": angle}

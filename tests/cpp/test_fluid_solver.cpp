@@ -303,3 +303,96 @@ TEST(PrescribedMotion, OscillationAboutTheCentreOfGravity) {
 
 }  // namespace
 }  // namespace gw
+
+namespace gw {
+
+TEST(RelaxationZone, WeightingsFallFromOneToZero) {
+  for (auto w : {RelaxationWeighting::exponential, RelaxationWeighting::spiky, RelaxationWeighting::bell}) {
+    EXPECT_DOUBLE_EQ(relaxation_weight(w, 3.5, 0.0), 1.0);
+    EXPECT_NEAR(relaxation_weight(w, 3.5, 1.0), 0.0, 1e-15);
+    double last = 1.0;
+    for (double x = 0.05; x <= 1.0; x += 0.05) {
+      const double a = relaxation_weight(w, 3.5, x);
+      EXPECT_LE(a, last);
+      last = a;
+    }
+  }
+  // (3.102) at beta = 3.5 is close to (3.103) at beta = 4.5 (the thesis's figure 3.16)
+  for (double x = 0.1; x < 1.0; x += 0.1)
+    EXPECT_NEAR(relaxation_weight(RelaxationWeighting::exponential, 3.5, x),
+                relaxation_weight(RelaxationWeighting::spiky, 4.5, x), 0.06);
+  // the bell has zero slope at both faces
+  const double e = 1e-4;
+  EXPECT_NEAR((1.0 - relaxation_weight(RelaxationWeighting::bell, 0, e)) / e, 0.0, 1e-6);
+  EXPECT_LT(relaxation_weight(RelaxationWeighting::bell, 0, 1.0 - e) / e, 20 * e);  // alpha ~ 10 (1 - x)^2
+}
+
+TEST(RelaxationZone, ImposesItsTargetAndDampsSloshing) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  SolverSettings s;
+  s.spacing = d;
+  // a uniform upward current imposed on the right third: alpha < 0.007 beyond x_R = 0.5 (spiky, beta 0.01)
+  {
+    FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+    RelaxationZone<2> z;
+    z.name = "lift";
+    z.lo = V2(0.6, -0.1);
+    z.hi = V2(1.0, 1.0);
+    z.weighting = RelaxationWeighting::spiky;
+    z.beta = 0.01;
+    z.field = std::make_shared<waves::UniformCurrent>(waves::Vec3d(0, 0, 0.1));
+    solver.add_relaxation_zone(z);
+    const double dt = solver.step().dt;
+    int checked = 0;
+    for (Index i = 0; i < solver.fluid_size(); ++i) {  // the step relaxes at the start positions
+      const V2 start = solver.cloud().position[i] - dt * solver.cloud().velocity[i];
+      const double xr = relaxation_coordinate(z, start);
+      if (xr >= 0.55) {
+        EXPECT_LT((solver.cloud().velocity[i] - V2(0, 0.1)).norm(), 0.01);
+        ++checked;
+      } else if (xr < 0 && start.x() < 0.35) {
+        EXPECT_LT(solver.cloud().velocity[i].norm(), 0.05);
+      }
+    }
+    EXPECT_GT(checked, 20);
+    RelaxationZone<2> bad = z;
+    bad.hi = bad.lo;
+    EXPECT_THROW(solver.add_relaxation_zone(bad), std::invalid_argument);
+  }
+  // a sloshing start (the first mode's potential flow, grad of cos(pi x) cosh(pi y)): still-water
+  // zones at both ends take the energy out
+  std::vector<V2> u0(t.points.size());
+  const double pi = 3.14159265358979;
+  for (std::size_t i = 0; i < u0.size(); ++i) {
+    const double x = t.points[i].x(), y = t.points[i].y();
+    u0[i] = 0.05 * V2(-std::sin(pi * x) * std::cosh(pi * y), std::cos(pi * x) * std::sinh(pi * y));
+  }
+  double energy[2];
+  for (int zones = 0; zones < 2; ++zones) {
+    FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+    solver.set_fluid_velocity(u0);
+    if (zones) {
+      RelaxationZone<2> left, right;
+      left.name = "left";
+      left.lo = V2(0.0, -0.1);
+      left.hi = V2(0.3, 1.0);
+      left.outer_side = -1;
+      right = left;
+      right.name = "right";
+      right.lo = V2(0.7, -0.1);
+      right.hi = V2(1.0, 1.0);
+      right.outer_side = 1;
+      solver.add_relaxation_zone(left);
+      solver.add_relaxation_zone(right);
+    }
+    // the largest kinetic energy over a period (T_1 = 1.18 s) two periods on
+    while (solver.time() < 2 * 1.18) solver.step();
+    energy[zones] = 0;
+    while (solver.time() < 3 * 1.18) energy[zones] = std::max(energy[zones], solver.step().kinetic_energy);
+    EXPECT_EQ(solver.total_removed(), 0);
+  }
+  EXPECT_LT(energy[1], 0.3 * energy[0]) << energy[0] << " " << energy[1];
+}
+
+}  // namespace gw

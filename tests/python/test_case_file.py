@@ -70,7 +70,7 @@ def test_minimal_2d_case_gets_every_default():
     assert c["fluid"] == {"density": 1000.0, "viscosity": 1e-6, "flood_points": [[0.5, 0.2]],
                           "initial_velocity": [0.0, 0.0], "initial_disorder": 0.0, "disorder_seed": 1, "settle": 0}
     assert c["pressure_solver"] == {"solver": "qmrcgstab", "max_iterations": 700, "max_error": 1e-6,
-                                    "preconditioner": "auto", "positive_stencil": "auto"}
+                                    "preconditioner": "auto", "positive_stencil": "auto", "wall_neumann": "taylor"}
     assert c["integration"] == {"velocity": 1, "position": 1, "time_step": {
         "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
@@ -85,7 +85,7 @@ def test_minimal_2d_case_gets_every_default():
         "type": "solid", "geometry": "polyline", "points": [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0], [0.0, 0.0]],
         "closed": True, "translate": [0.0, 0.0], "rotate": None, "wall": "no_slip", "wall_velocity": [0.0, 0.0],
         "probes": [], "body": None, "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
-        "oscillation": None, "motion": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
+        "oscillation": None, "motion": None, "wavemaker": None, "frame": "inertial", "mass": None, "density": None, "inertia": None,
         "initial_velocity": None, "initial_angular_velocity": None, "degrees_of_freedom": None, "added_mass": "auto",
         "loads": "surface"}
     assert (c["probes"], c["probe_names"], c["wave_probes"], c["wave_probe_names"]) == ([], [], [], [])
@@ -101,7 +101,7 @@ def test_minimal_3d_case_gets_every_default():
                                     "translate": [0.0, 0.0, 0.0], "rotate": None, "wall": "no_slip",
                                     "wall_velocity": [0.0, 0.0, 0.0], "probes": [], "body": None,
                                     "centre_of_gravity": None, "velocity": None, "angular_velocity": None,
-                                    "oscillation": None, "motion": None, "frame": "inertial", "mass": None,
+                                    "oscillation": None, "motion": None, "wavemaker": None, "frame": "inertial", "mass": None,
                                     "density": None, "inertia": None, "initial_velocity": None,
                                     "initial_angular_velocity": None, "degrees_of_freedom": None,
                                     "added_mass": "auto", "loads": "surface"}

@@ -31,6 +31,7 @@ ALTERNATIVES = {
     ("pressure_solver", "max_error"): 1e-4,
     ("pressure_solver", "preconditioner"): "amg",
     ("pressure_solver", "positive_stencil"): "next_to_dirichlet",
+    ("pressure_solver", "wall_neumann"): "second_order",
     ("integration", "velocity"): 2,
     ("integration", "position"): 3,
     ("integration", "time_step", "mode"): ("fixed", {"fixed": 1e-3}),
@@ -70,7 +71,7 @@ PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("d
 
 def case_fields():
     for section, fields in CASE_DEFAULTS.items():
-        if section == "patch":
+        if section in ("patch", "waves", "relaxation_zone"):  # physics, not solver settings
             continue
         for name in fields:
             yield tuple(section.split(".")) + (name,) if section else (name,)

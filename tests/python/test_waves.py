@@ -107,3 +107,61 @@ def test_one_component_is_an_airy_wave_and_current_adds_nothing_else():
 def test_bad_input_names_the_field(make, field):
     with pytest.raises(ValueError, match=field):
         make()
+
+
+def _records(kr: float, positions, depth=1.0, period=1.6, height=0.2, t_end=32.0):
+    w = 2 * math.pi / period
+    k = gw.waves.wavenumber(w, depth)
+    t = np.arange(0.0, t_end, 0.01)
+    return t, [0.5 * height * np.cos(k * x - w * t) + kr * 0.5 * height * np.cos(k * x + w * t + 0.7)
+               for x in positions]
+
+
+def test_reflection_analysis_recovers_the_coefficient():
+    from greenwater.wave_analysis import reflection, wave_height
+
+    positions = [6.0, 6.4, 7.1]  # lambda = 3.7 m: x12 ~ lambda / 9, x13 ~ lambda / 3.4
+    for kr in (0.0, 0.05, 0.3):
+        t, eta = _records(kr, positions)
+        out = reflection(t, eta, positions, depth=1.0, start=0.0, end=32.0)
+        assert out["reflection_coefficient"] == pytest.approx(kr, abs=2e-3)
+        assert out["incident_height"] == pytest.approx(0.2, rel=0.02)
+        assert out["peak_period"] == pytest.approx(1.6, rel=0.01)
+    # the record's height: a single wave of 0.2 m
+    t, eta = _records(0.0, [0.0])
+    assert wave_height(t, eta[0]) == pytest.approx(0.2, rel=1e-3)
+    assert wave_height(t, eta[0], start=3.2, end=16.0, period=1.6) == pytest.approx(0.2, rel=1e-3)
+    with pytest.raises(ValueError, match="three probe records"):
+        reflection(t, eta[:1], [0.0], depth=1.0)
+
+
+def test_reflection_command_line(tmp_path, capsys):
+    from greenwater.cli import main
+
+    positions = [6.0, 6.4, 7.1]
+    t, eta = _records(0.1, positions)
+    f = tmp_path / "probes.csv"
+    f.write_text("time,w0,w1,w2\n" + "\n".join(f"{a},{b},{c},{d}" for a, b, c, d in zip(t, *eta)))
+    assert main(["waves", "reflection", str(f), "--probes", "w0", "w1", "w2", "--positions", "6.0", "6.4", "7.1",
+                 "--depth", "1.0"]) == 0
+    out = capsys.readouterr().out
+    assert "reflection coefficient 0.10" in out
+    assert main(["waves", "reflection", str(f), "--probes", "w0", "w1", "w9", "--positions", "6.0", "6.4", "7.1",
+                 "--depth", "1.0"]) == 2
+    assert "no column 'w9'" in capsys.readouterr().err
+
+
+def test_wavemaker_strokes_follow_biesel():
+    # shallow water: H / S -> kd for a piston, kd / 2 for a flap; deep water: 2 and 2 (kd - 1) / kd
+    d, T = 0.1, 20.0
+    kd = gw.waves.wavenumber(2 * math.pi / T, d) * d
+    assert 0.1 / gw.waves.piston_stroke(0.1, T, d) == pytest.approx(kd, rel=0.01)
+    assert 0.1 / gw.waves.flap_stroke(0.1, T, d) == pytest.approx(kd / 2, rel=0.01)
+    assert 0.1 / gw.waves.piston_stroke(0.1, 1.0, 50.0) == pytest.approx(2.0, rel=1e-6)
+    kd = gw.waves.wavenumber(2 * math.pi, 50.0) * 50.0
+    assert 0.1 / gw.waves.flap_stroke(0.1, 1.0, 50.0) == pytest.approx(2 * (kd - 1) / kd, rel=1e-6)
+    m = gw.waves.wavemaker_motion("piston", 0.2196, 1.6, 1.0, end=10.0)
+    s = gw.waves.piston_stroke(0.2196, 1.6, 1.0)
+    late = m["time"] > 2 * 1.6
+    assert np.abs(m["displacement"][late, 0]).max() == pytest.approx(s / 2, rel=1e-3)
+    assert m["displacement"][0, 0] == 0.0 and np.abs(m["displacement"][:5, 0]).max() < 1e-3 * s  # ramped in

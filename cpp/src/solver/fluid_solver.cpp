@@ -154,6 +154,7 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
   }
   viscous_term();  // step 8
   pressure_sources(dt);  // step 9
+  if (!relaxation_zones_.empty()) relax_sources();
   pressure_boundary_conditions();
   assemble_pressure_equation(dt, rep);
   timer.lap(Phase::pressure_setup);
@@ -164,6 +165,7 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
     timer.lap(Phase::bodies);
   }
   momentum(dt);  // steps 11-12
+  if (!relaxation_zones_.empty()) relax_velocity(dt);
   timer.lap(Phase::momentum);
   advect(dt);  // step 13
   timer.lap(Phase::advection);

@@ -630,6 +630,129 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
                     stopped=stopped, time_reached_s=sim.time)
 
 
+# ---- numerical wave tank -----------------------------------------------------------------------------------
+def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0) -> dict:
+    """The numerical wave tank (cases/wave_tank_2d): a piston wavemaker's regular wave (thesis table
+    5.5 #9) along the tank. The wave height at every wave probe, averaged over the whole periods
+    after the wave train's front (group speed) and the ramp have passed, against the target height
+    the stroke was made for (Biesel); its largest deviation over two wavelengths from 2 m (two
+    depths) on; the phase speed from the crests' arrival between the first and last of those probes
+    against theory; the reflection coefficient from the three-probe triple (Mansard & Funke) over
+    the last whole periods; the fluid volume's largest change. Chart wave_tank.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from greenwater import waves
+    from greenwater.wave_analysis import harmonic_height, reflection, wave_height
+
+    case = load("wave_tank_2d")
+    case["resolution"]["spacing"] = spacing
+    case["end_time"] = until
+    wm = case["patches"]["piston"]["wavemaker"]
+    H, T, depth = wm["height"], wm["period"], wm["depth"]
+    theory = waves.Stokes2(height=H, period=T, depth=depth)
+    lam, c = theory.wavelength, theory.phase_speed
+    kd = theory.wavenumber * depth
+    cg = 0.5 * c * (1 + 2 * kd / math.sinh(2 * kd))
+    tag = f"wave_tank_{1000 * spacing:g}mm"
+    sim = _simulation(case, tag)
+    t0 = time.perf_counter()
+    stopped = None
+    try:
+        sim.run(until=until, output=out / tag, progress=False)
+    except RuntimeError as e:
+        stopped = str(e)
+        print(f"wave tank: {e}", flush=True)
+    wall = time.perf_counter() - t0
+    p = sim.probes
+    t = np.asarray(p["time"], float)
+    xs = np.array([w[0] for w in case["wave_probes"]])
+    names = sim.wave_probe_names
+    still = case["patches"]["water"]["points"][0][1]
+    ramp = wm["ramp"] * T
+    # the height as twice the first harmonic (a probe's elevation is the top point + Delta/2, so its
+    # max - min over a period also picks up a point's worth of noise), and crest to trough
+    heights, crest_trough = [], []
+    for x, n in zip(xs, names):
+        start = ramp + x / cg + 2 * T  # after the front and the ramp
+        periods = math.floor((t[-1] - start) / T)
+        e = np.asarray(p[n], float)
+        heights.append(harmonic_height(t, e, T, start, start + periods * T) if periods >= 2 else math.nan)
+        crest_trough.append(wave_height(t, e, start=start, end=start + periods * T, period=T) if periods >= 2
+                            else math.nan)
+    heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
+    span = (xs >= 2.0) & (xs <= 2.0 + 2 * lam) & np.isfinite(heights)
+    dev = heights[span] / H - 1
+    # phase speed: the zero up-crossings of the first and last probe of the span, matched in time
+    def upcrossings(n, a, b):
+        e = np.asarray(p[n], float) - still
+        w = (t >= a) & (t <= b)
+        tw, ew = t[w], e[w]
+        i = np.flatnonzero((ew[:-1] < 0) & (ew[1:] >= 0))
+        return tw[i] - ew[i] * (tw[i + 1] - tw[i]) / (ew[i + 1] - ew[i])
+    first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
+    speed = math.nan
+    if span.any():
+        a = ramp + xs[last] / cg + 2 * T
+        u1 = upcrossings(names[first], a - (xs[last] - xs[first]) / c - T, t[-1])
+        u2 = upcrossings(names[last], a, t[-1])
+        lags = [u - u1[u1 < u].max() for u in u2 if np.any(u1 < u)]
+        # the crest that left the first probe (xs[last] - xs[first]) / c earlier: add whole periods
+        if lags:
+            lag = float(np.median(lags))
+            whole = round(((xs[last] - xs[first]) / c - lag) / T)
+            speed = (xs[last] - xs[first]) / (lag + whole * T)
+    triple = [i for i, (x, n) in enumerate(zip(xs, names)) if i >= len(xs) - 3]
+    window = max(ramp + xs[triple[-1]] / cg + 2 * T, t[-1] - 6 * T)
+    refl = math.nan
+    try:
+        r = reflection(t, [np.asarray(p[names[i]], float) - still for i in triple], xs[triple], depth,
+                       start=window, end=window + math.floor((t[-1] - window) / T) * T, period=T)
+        refl = r["reflection_coefficient"]
+    except ValueError as e:
+        print(f"wave tank: reflection not measured: {e}", flush=True)
+    vol = np.asarray(sim.log["volume"], float)
+    fig, (ax, ax2, ax3) = plt.subplots(3, 1, figsize=(6.4, 7.5))
+    order = np.argsort(xs)
+    ax.plot(xs[order], heights[order] / H, "o-", ms=3, label=f"greenwater Δ = {1000 * spacing:g} mm (first harmonic)")
+    ax.plot(xs[order], crest_trough[order] / H, ".", ms=3, color="0.5", label="crest to trough")
+    ax.axhspan(0.95, 1.05, color="0.9", label="±5 %")
+    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="target (Biesel stroke)")
+    ax.axvspan(2.0, 2.0 + 2 * lam, color="C2", alpha=0.08, label="two wavelengths")
+    zone = case["relaxation_zones"]["absorber"]["min"][0]
+    ax.axvline(zone, color="C3", lw=0.8, label="absorbing zone")
+    ax.set_ylim(0, 1.5)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("H / H_target")
+    ax.legend(fontsize=7, ncol=2)
+    for n, x in ((names[first], xs[first]), (names[last], xs[last])):
+        ax2.plot(t, np.asarray(p[n], float) - still, lw=0.8, label=f"x = {x:g} m")
+    ax2.axhline(0.5 * H, color="k", lw=0.6, ls=":", label="± H_target / 2")
+    ax2.axhline(-0.5 * H, color="k", lw=0.6, ls=":")
+    ax2.set_xlabel("t [s]")
+    ax2.set_ylabel("η [m]")
+    ax2.legend(fontsize=7)
+    ax3.plot(np.asarray(sim.log["time"]), 100 * (vol / sim.initial_volume - 1), lw=0.8)
+    ax3.set_xlabel("t [s]")
+    ax3.set_ylabel("volume change [%]")
+    fig.suptitle(f"Wave tank: H = {H:g} m, T = {T:g} s, d = {depth:g} m (λ = {lam:.3g} m)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "wave_tank.png", dpi=130)
+    plt.close(fig)
+    return _figures(f"wave tank Δ={1000 * spacing:g}mm", sim, wall, target_height_m=H,
+                    height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
+                    height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
+                    crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
+                    phase_speed_m_s=speed, phase_speed_theory_m_s=c,
+                    phase_speed_error=speed / c - 1 if np.isfinite(speed) else math.nan,
+                    reflection_coefficient=refl,
+                    volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
+                    heights_m={f"{x:g}": float(h) for x, h in zip(xs, heights)},
+                    stopped=stopped, time_reached_s=sim.time)
+
+
 # ---- determinism -------------------------------------------------------------------------------------------
 def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None, ratio: int = 20) -> dict:
     """The 2D dam break (a/Δ = ``ratio``) run twice with 2 threads and once with 1: identical probes and
@@ -660,7 +783,8 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
-          "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "determinism": None}
+          "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "wave_tank": None,
+          "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -705,6 +829,8 @@ def main(argv=None) -> int:
             records += wedge_entry(out, spacings=(0.02,) if a.quick else (0.01, 0.005), loads_compared=not a.quick)
         elif name == "floating_box":
             records.append(floating_box(out, spacing=0.02, until=3.0) if a.quick else floating_box(out))
+        elif name == "wave_tank":
+            records.append(wave_tank(out, spacing=0.04, until=12.0) if a.quick else wave_tank(out))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

@@ -23,6 +23,7 @@
 #include "greenwater/point_cloud.hpp"
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/body_motion.hpp"
+#include "greenwater/solver/relaxation_zone.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
 namespace gw {
@@ -163,6 +164,13 @@ class FluidSolver {
   /// Replaces a body's law (a coupling that drives it from outside); takes effect at the next step.
   void set_body_law(Index body, MotionLaw<Dim> law);
 
+  // ---- relaxation zones (relaxation.cpp, thesis §3.9.4) ----
+  /// Adds a zone; from the next step on its fluid points' velocity (after the momentum step) and
+  /// optionally their pressure source are blended with its target by (3.101). Returns its index;
+  /// throws std::invalid_argument for an empty box, an axis out of range or beta <= 0.
+  Index add_relaxation_zone(RelaxationZone<Dim> zone);
+  const std::vector<RelaxationZone<Dim>>& relaxation_zones() const { return relaxation_zones_; }
+
   /// Accumulated wall seconds per phase since construction.
   const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
 
@@ -184,6 +192,8 @@ class FluidSolver {
   void assemble_pressure_equation(Real dt, StepReport& rep);  // pressure_equation.cpp, step 9
   void solve_pressure(StepReport& rep);                 // pressure_solve.cpp, step 10
   void momentum(Real dt);                               // momentum.cpp, steps 11-12
+  void relax_velocity(Real dt);                         // relaxation.cpp: (3.101) on u_{n+1}
+  void relax_sources();                                 // relaxation.cpp: (3.101) on the pressure source, b_target = 0
   void advect(Real dt);                                 // advection.cpp, step 13
   void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
   void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp
@@ -226,6 +236,7 @@ class FluidSolver {
   std::vector<double> free_body_records() const;            // checkpoint.cpp: the free bodies' state
   void set_free_body_records(const std::vector<double>& r);
   std::vector<Body> bodies_;
+  std::vector<RelaxationZone<Dim>> relaxation_zones_;
   std::vector<Index> body_of_patch_;                       // -1: a fixed patch
   std::vector<BodyMotion<Dim, Real>> wall_motion_;          // per patch: the motion its boundary points get
   std::vector<RigidTransform<Dim, Real>> previous_pose_;    // per patch: its transform at the step's start

@@ -1,0 +1,73 @@
+// Relaxation zones (thesis §3.9.4): boxes in which the computed flow is blended with a target,
+// f = alpha_R f_computed + (1 - alpha_R) f_target (3.101), alpha_R falling from 1 at the zone's inner
+// face to 0 at its outer face (x_R = 1 at the physical boundary) by the exponential (3.102), the
+// spiky (3.103) or a bell-shaped weighting.
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "greenwater/types.hpp"
+#include "greenwater/waves/wave_field.hpp"
+
+namespace gw {
+
+enum class RelaxationWeighting : int {
+  exponential = 0,  // (3.102): 1 - (exp(x^beta) - 1) / (e - 1)
+  spiky,            // (3.103): 1 - x^beta
+  bell,             // 1 - W(1 - x) / W(0), W Wendland C2: zero slope at both faces (figure 3.16)
+};
+
+/// What the velocity is relaxed towards.
+enum class RelaxationTarget : int {
+  far_field = 0,  // the zone's wave field (null: still water, u = 0)
+  outgoing,       // in front of an open boundary: u_target = n min(0, n . u), n the outer face's normal into the fluid
+};
+
+template <int Dim>
+struct RelaxationZone {
+  std::string name;
+  Vec<Dim, double> lo, hi;  // the box
+  int axis = 0;             // the zone's length runs along this axis ...
+  int outer_side = 1;       // ... to its outer face at hi[axis] (+1) or lo[axis] (-1)
+  RelaxationWeighting weighting = RelaxationWeighting::exponential;
+  double beta = 3.5;
+  // 0: (3.101) once per step with alpha_R(x_R). > 0 (1/s): a sponge, the blend per step
+  // exp(-rate (1 - alpha_R) dt), its damping rate rising across the zone from 0 to `rate` with the
+  // weighting's shape, independent of the step (docs/decisions/024-absorbing-zones.md).
+  double rate = 0;
+  RelaxationTarget target = RelaxationTarget::far_field;
+  std::shared_ptr<const waves::WaveField> field;  // far_field target; null: still water
+  Vec<Dim, double> field_origin = Vec<Dim, double>::Zero();  // the case point that is the field's origin (still-water level)
+  bool velocity = true;     // relax the fluid velocity after the momentum step
+  bool source = false;      // relax the pressure equation's interior source towards 0 (open boundaries)
+};
+
+/// alpha_R at x_R in [0, 1].
+inline double relaxation_weight(RelaxationWeighting w, double beta, double x) {
+  x = std::min(1.0, std::max(0.0, x));
+  switch (w) {
+    case RelaxationWeighting::exponential:
+      return 1.0 - (std::exp(std::pow(x, beta)) - 1.0) / (std::exp(1.0) - 1.0);
+    case RelaxationWeighting::spiky:
+      return 1.0 - std::pow(x, beta);
+    case RelaxationWeighting::bell: {
+      const double q = 1.0 - x;  // Wendland C2 (1 - q)^4 (1 + 4 q), W(0) = 1
+      return 1.0 - std::pow(1.0 - q, 4) * (1.0 + 4.0 * q);
+    }
+  }
+  return 1.0;
+}
+
+/// x_R of a point, or a negative value outside the zone.
+template <int Dim, class V>
+double relaxation_coordinate(const RelaxationZone<Dim>& z, const V& x) {
+  for (int a = 0; a < Dim; ++a)
+    if (double(x[a]) < z.lo[a] || double(x[a]) > z.hi[a]) return -1.0;
+  const double len = z.hi[z.axis] - z.lo[z.axis];
+  const double s = z.outer_side > 0 ? double(x[z.axis]) - z.lo[z.axis] : z.hi[z.axis] - double(x[z.axis]);
+  return len > 0 ? s / len : 1.0;
+}
+
+}  // namespace gw
