@@ -27,6 +27,10 @@ VARIANTS = {
     "sponge 2w spiky 2": {"weighting": "spiky", "beta": 2.0, "rate": "2w"},
     "sponge 4w spiky 2": {"weighting": "spiky", "beta": 2.0, "rate": "4w"},
     "sponge 1w spiky 2": {"weighting": "spiky", "beta": 2.0, "rate": "1w"},
+    "sponge 1w spiky 2 + source": {"weighting": "spiky", "beta": 2.0, "rate": "1w", "source": True},
+    "per-step exponential 3.5 + source": {"weighting": "exponential", "beta": 3.5, "source": True},
+    "sponge 0.5w spiky 2 + source": {"weighting": "spiky", "beta": 2.0, "rate": "0.5w", "source": True},
+    "sponge 1w spiky 2, 2.5 wavelengths": {"weighting": "spiky", "beta": 2.0, "rate": "1w", "length": 9.3},
 }
 
 
@@ -37,6 +41,13 @@ def run(variant: dict, spacing: float, until: float):
     wm = c["patches"]["piston"]["wavemaker"]
     w = 2 * math.pi / wm["period"]
     zone = c["relaxation_zones"]["absorber"]
+    variant = dict(variant)
+    length = variant.pop("length", None)
+    if length:  # the zone starts where it did and the tank grows behind it
+        end = zone["min"][0] + length
+        zone["max"][0] = end
+        c["patches"]["tank"]["points"][1][0] = c["patches"]["tank"]["points"][2][0] = end
+        c["patches"]["water"]["points"][1][0] = end + 0.5
     for k, v in variant.items():
         zone[k] = float(v[:-1]) * w if k == "rate" else v
     sim = gw.Simulation(c, base_dir=str(CASE.parent))

@@ -23,7 +23,7 @@ import numpy as np
 
 from greenwater.waves import STANDARD_GRAVITY, wavenumber
 
-__all__ = ["reflection", "wave_height", "harmonic_height", "main"]
+__all__ = ["reflection", "wave_height", "harmonic_height", "phase_profile", "main"]
 
 
 def _uniform(t, eta, start, end, samples=None):
@@ -40,13 +40,15 @@ def _uniform(t, eta, start, end, samples=None):
 
 def reflection(t, elevations, positions, depth: float, start: float | None = None, end: float | None = None,
                period: float | None = None, band: tuple[float, float] = (0.5, 1.5),
-               gravity: float = STANDARD_GRAVITY) -> dict:
+               gravity: float = STANDARD_GRAVITY, wavenumber_scale: float = 1.0) -> dict:
     """Incident and reflected waves from three probe records (Mansard & Funke).
 
     t: times (s); elevations: three records of the free-surface elevation (m) at ``positions``
     (m along the wave's direction); [start, end]: the window analysed [the whole record; best a
     whole number of periods]; period: the regular wave's period (s) [the spectrum's peak]; band:
-    the frequencies fitted, as multiples of the peak frequency.
+    the frequencies fitted, as multiples of the peak frequency; wavenumber_scale: the waves'
+    wavenumber over the linear one (a steep wave, or a solver, whose phase speed differs: a 4 %
+    error in k reads as ~3 % reflection at the usual spacings; :func:`phase_profile` measures it).
 
     Returns {"reflection_coefficient", "incident_height", "reflected_height" (m, from the band's
     energy: 2 sqrt(2 m0)), "peak_period", "frequencies", "incident", "reflected" (amplitudes per
@@ -76,7 +78,7 @@ def reflection(t, elevations, positions, depth: float, start: float | None = Non
     sel = np.nonzero((f >= band[0] * fp) & (f <= band[1] * fp) & (f > 0))[0]
     zi, zr, used, left_out = [], [], [], 0
     for j in sel:
-        k = wavenumber(2 * math.pi * f[j], depth, gravity)
+        k = wavenumber_scale * wavenumber(2 * math.pi * f[j], depth, gravity)
         x12, x13 = x[1] - x[0], x[2] - x[0]
         if math.sin(k * x12) ** 2 + math.sin(k * x13) ** 2 + math.sin(k * (x13 - x12)) ** 2 < 0.1:
             left_out += 1
@@ -138,6 +140,28 @@ def harmonic_height(t, eta, period: float, start: float, end: float, harmonics: 
         cols += [np.cos(n * om * tw), np.sin(n * om * tw)]
     coef, *_ = np.linalg.lstsq(np.column_stack(cols), e[w], rcond=None)
     return 2 * math.hypot(coef[1], coef[2])
+
+
+def phase_profile(t, records, positions, period: float, start: float, end: float) -> dict:
+    """The first harmonic along a line of probes: {"amplitude" (m), "phase" (rad, unwrapped),
+    "wavenumber" (rad/m, the least-squares slope of -phase against x), "phase_speed" (m/s)}."""
+    t = np.asarray(t, float)
+    w = (t >= start) & (t <= end)
+    om = 2 * math.pi / period
+    tw = t[w]
+    basis = np.column_stack([np.ones_like(tw), np.cos(om * tw), np.sin(om * tw)])
+    amp, ph = [], []
+    for e in records:
+        c, *_ = np.linalg.lstsq(basis, np.asarray(e, float)[w], rcond=None)
+        z = c[1] - 1j * c[2]  # e ~ Re(z exp(i om t))
+        amp.append(abs(z))
+        ph.append(np.angle(z))
+    x = np.asarray(positions, float)
+    order = np.argsort(x)
+    phase = np.empty(len(x))
+    phase[order] = np.unwrap(np.asarray(ph)[order])
+    k = -np.polyfit(x, phase, 1)[0] if len(x) > 1 else math.nan
+    return {"amplitude": np.asarray(amp), "phase": phase, "wavenumber": float(k), "phase_speed": om / k}
 
 
 def _read_csv(path: str) -> dict:

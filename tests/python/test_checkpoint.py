@@ -29,6 +29,17 @@ CASE_2D = {
     "output": {"interval": 0.05, "checkpoint_interval": 0.1},
 }
 
+# relaxation zones: one towards an Airy wave, one a sponge towards still water (their targets are
+# functions of time: the restart rebuilds them from the case at the checkpoint's time)
+CASE_2D_WAVES = {
+    **copy.deepcopy(CASE_2D), "end_time": 0.6,
+    "waves": {"theory": "airy", "height": 0.05, "period": 0.8, "depth": 0.4, "still_water_level": 0.4},
+    "relaxation_zones": {
+        "generation": {"min": [0.0, -0.1], "max": [0.3, 0.6], "outer": "-x", "target": "waves"},
+        "absorber": {"min": [0.5, -0.1], "max": [0.8, 0.6], "outer": "+x", "target": "still", "rate": 8.0},
+    },
+}
+
 CASE_3D = {
     "name": "case", "dimensions": 3, "end_time": 0.5,
     "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[0.1, 0.1, 0.1]]},
@@ -69,7 +80,7 @@ def assert_same_results(a, b):
             np.testing.assert_array_equal(da[k], db[k])
 
 
-@pytest.mark.parametrize("case", [CASE_2D, CASE_3D], ids=["2d", "3d"])
+@pytest.mark.parametrize("case", [CASE_2D, CASE_2D_WAVES, CASE_3D], ids=["2d", "2d_waves", "3d"])
 def test_a_restart_mid_run_repeats_the_run_bit_for_bit(case, tmp_path):
     whole = tmp_path / "whole"
     sim = gw.Simulation(copy.deepcopy(case), name="case")

@@ -165,3 +165,84 @@ def test_wavemaker_strokes_follow_biesel():
     late = m["time"] > 2 * 1.6
     assert np.abs(m["displacement"][late, 0]).max() == pytest.approx(s / 2, rel=1e-3)
     assert m["displacement"][0, 0] == 0.0 and np.abs(m["displacement"][:5, 0]).max() < 1e-3 * s  # ramped in
+
+
+# ---- the case file's waves, relaxation zones and wavemakers ----------------------------------------------
+def _tank_case(**changes):
+    raw = {
+        "dimensions": 2,
+        "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[1.0, 0.2]]},
+        "resolution": {"spacing": 0.05},
+        "patches": {"tank": {"type": "solid", "geometry": "box", "min": [0, 0], "max": [4, 1]},
+                    "water": {"type": "free_surface", "geometry": "polyline", "points": [[-1, 0.5], [5, 0.5]]}},
+    }
+    raw.update(changes)
+    return raw
+
+
+def test_waves_and_zones_validate_with_their_defaults():
+    from greenwater.case import validate_case
+
+    c = validate_case(_tank_case(
+        waves={"theory": "airy", "height": 0.05, "period": 1.2, "depth": 0.5, "still_water_level": 0.5},
+        relaxation_zones={"gen": {"min": [0, -0.1], "max": [1, 1], "outer": "-x", "target": "waves"},
+                          "end": {"min": [3, -0.1], "max": [4, 1], "outer": "+x", "target": "still", "rate": 8.0}}))
+    assert c["waves"]["origin"] == [0.0] and c["waves"]["direction"] == 0.0
+    assert c["relaxation_zones"]["gen"]["weighting"] == "exponential" and c["relaxation_zones"]["gen"]["beta"] == 3.5
+    assert c["relaxation_zones"]["end"]["rate"] == 8.0
+    w = gw.waves.from_case(c["waves"])
+    assert isinstance(w, gw.waves.Airy) and w.height == 0.05
+
+
+@pytest.mark.parametrize("changes, expected", [
+    ({"waves": {"theory": "airy", "height": 0.05, "depth": 0.5, "still_water_level": 0.5}}, "waves.period: required"),
+    ({"waves": {"theory": "cnoidal", "still_water_level": 0.5}}, "waves.theory"),
+    ({"waves": {"theory": "current", "velocity": [0.1, 0.0]}}, "waves.still_water_level: required"),
+    ({"relaxation_zones": {"z": {"min": [0, 0], "max": [1, 1], "outer": "+x", "target": "waves"}}},
+     "relaxation_zones.z.target"),
+    ({"relaxation_zones": {"z": {"min": [0, 0], "max": [1, 1], "outer": "+z", "target": "still"}}},
+     "relaxation_zones.z.outer"),
+    ({"relaxation_zones": {"z": {"min": [1, 0], "max": [0, 1], "outer": "+x", "target": "still"}}},
+     "relaxation_zones.z.max"),
+    ({"relaxation_zones": {"z": {"min": [0, 0], "max": [1, 1], "outer": "+x", "target": "still", "rate": -1}}},
+     "relaxation_zones.z.rate"),
+    ({"patches": {"tank": {"type": "solid", "geometry": "box", "min": [0, 0], "max": [4, 1]},
+                  "flap": {"type": "solid", "geometry": "polyline", "points": [[0.1, 0], [0.1, 1]],
+                           "wavemaker": {"type": "flap", "height": 0.05, "period": 1.2, "depth": 0.5}}}},
+     "patches.flap.wavemaker.hinge"),
+    ({"patches": {"tank": {"type": "solid", "geometry": "box", "min": [0, 0], "max": [4, 1]},
+                  "piston": {"type": "solid", "geometry": "polyline", "points": [[0.1, 0], [0.1, 1]],
+                             "wavemaker": {"type": "paddle", "height": 0.05, "period": 1.2, "depth": 0.5}}}},
+     "patches.piston.wavemaker.type"),
+])
+def test_wave_fields_name_their_errors(changes, expected):
+    from greenwater.case import CaseError, validate_case
+
+    with pytest.raises(CaseError, match=expected.replace(".", r"\.")):
+        validate_case(_tank_case(**changes))
+
+
+def test_numerical_wave_tank_makes_the_target_wave():
+    """The shipped wave tank at 40 mm for 8 s: the piston's wave near it has the height its stroke was
+    made for, no point is lost and the volume holds (the full run: greenwater validate wave_tank)."""
+    import json
+    from pathlib import Path
+
+    from greenwater.wave_analysis import harmonic_height
+
+    root = Path(__file__).resolve().parents[2] / "cases" / "wave_tank_2d"
+    c = json.loads((root / "case.json").read_text())
+    c["resolution"]["spacing"] = 0.04
+    c["end_time"] = 8.0
+    sim = gw.Simulation(c, base_dir=str(root))
+    sim.run(progress=False)
+    wm = c["patches"]["piston"]["wavemaker"]
+    p = sim.probes
+    t = np.asarray(p["time"])
+    xs = [w[0] for w in c["wave_probes"]]
+    for name, x in zip(sim.wave_probe_names, xs):
+        if 2.0 <= x <= 4.0:  # the ramped train (full stroke from 3.2 s) passes x = 4 m by ~6 s (c_g = 1.44 m/s)
+            h = harmonic_height(t, np.asarray(p[name]), wm["period"], 8.0 - wm["period"], 8.0)
+            assert h == pytest.approx(wm["height"], rel=0.15), x
+    assert sim._solver.total_removed == 0
+    assert abs(sim.fluid_volume() / sim.initial_volume - 1) < 0.01

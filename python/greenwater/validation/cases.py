@@ -595,9 +595,17 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
         print(f"floating box: {e}", flush=True)
     wall = time.perf_counter() - t0
     t, y, angle = np.asarray(t), np.asarray(y), np.asarray(angle)
-    # the draft: still-water level minus the bottom of the box (its centre minus half the height)
-    draft = water - (y - 0.5 * height)
-    eq = water - exact + 0.5 * height  # the centre's height at the exact draft
+    # the draft: the water level minus the bottom of the box (its centre minus half the height). The
+    # box raises the level of the closed tank (width W) by B draft / W, and the fluid volume's drift
+    # dV by dV / W: level = water + (B draft + dV) / W, so draft = (water + dV / W - bottom) / (1 - B / W)
+    tank = case["patches"]["tank"]
+    width = tank["max"][0] - tank["min"][0]
+    breadth = box["max"][0] - box["min"][0]
+    vol_t = np.asarray(sim.log["time"], float)
+    vol_rel = np.asarray(sim.log["volume"], float) / sim.initial_volume - 1
+    dv = np.interp(t, vol_t, vol_rel) * (water - tank["min"][1]) * width if len(vol_t) else 0.0
+    draft = (water + dv / width - (y - 0.5 * height)) / (1 - breadth / width)
+    eq = water + breadth * exact / width - exact + 0.5 * height  # the centre's height at the exact draft
     s = y - eq
     ups = np.flatnonzero((s[:-1] < 0) & (s[1:] >= 0))  # upward crossings of the exact position
     cross = t[ups] + (t[ups + 1] - t[ups]) * (-s[ups]) / (s[ups + 1] - s[ups])
@@ -631,32 +639,34 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
 
 
 # ---- numerical wave tank -----------------------------------------------------------------------------------
-def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0) -> dict:
+def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str = "case.json") -> dict:
     """The numerical wave tank (cases/wave_tank_2d): a piston wavemaker's regular wave (thesis table
     5.5 #9) along the tank. The wave height at every wave probe, averaged over the whole periods
     after the wave train's front (group speed) and the ramp have passed, against the target height
     the stroke was made for (Biesel); its largest deviation over two wavelengths from 2 m (two
     depths) on; the phase speed from the crests' arrival between the first and last of those probes
     against theory; the reflection coefficient from the three-probe triple (Mansard & Funke) over
-    the last whole periods; the fluid volume's largest change. Chart wave_tank.png."""
+    the last whole periods; the fluid volume's largest change. ``file``: case.json (a piston) or
+    case_flap.json. Chart wave_tank_{piston,flap}.png."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from greenwater import waves
-    from greenwater.wave_analysis import harmonic_height, reflection, wave_height
+    from greenwater.wave_analysis import harmonic_height, phase_profile, reflection, wave_height
 
-    case = load("wave_tank_2d")
+    with open(_repo() / "cases" / "wave_tank_2d" / file, encoding="utf-8") as f:
+        case = json.load(f)
     case["resolution"]["spacing"] = spacing
     case["end_time"] = until
-    wm = case["patches"]["piston"]["wavemaker"]
+    wm = next(p["wavemaker"] for p in case["patches"].values() if "wavemaker" in p)
     H, T, depth = wm["height"], wm["period"], wm["depth"]
     theory = waves.Stokes2(height=H, period=T, depth=depth)
     lam, c = theory.wavelength, theory.phase_speed
     kd = theory.wavenumber * depth
     cg = 0.5 * c * (1 + 2 * kd / math.sinh(2 * kd))
-    tag = f"wave_tank_{1000 * spacing:g}mm"
+    tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm"
     sim = _simulation(case, tag)
     t0 = time.perf_counter()
     stopped = None
@@ -685,31 +695,21 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0) -> dict:
     heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
     span = (xs >= 2.0) & (xs <= 2.0 + 2 * lam) & np.isfinite(heights)
     dev = heights[span] / H - 1
-    # phase speed: the zero up-crossings of the first and last probe of the span, matched in time
-    def upcrossings(n, a, b):
-        e = np.asarray(p[n], float) - still
-        w = (t >= a) & (t <= b)
-        tw, ew = t[w], e[w]
-        i = np.flatnonzero((ew[:-1] < 0) & (ew[1:] >= 0))
-        return tw[i] - ew[i] * (tw[i + 1] - tw[i]) / (ew[i + 1] - ew[i])
+    # phase speed: the first harmonic's phase along the span's probes, over the last six periods
     first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
-    speed = math.nan
-    if span.any():
-        a = ramp + xs[last] / cg + 2 * T
-        u1 = upcrossings(names[first], a - (xs[last] - xs[first]) / c - T, t[-1])
-        u2 = upcrossings(names[last], a, t[-1])
-        lags = [u - u1[u1 < u].max() for u in u2 if np.any(u1 < u)]
-        # the crest that left the first probe (xs[last] - xs[first]) / c earlier: add whole periods
-        if lags:
-            lag = float(np.median(lags))
-            whole = round(((xs[last] - xs[first]) / c - lag) / T)
-            speed = (xs[last] - xs[first]) / (lag + whole * T)
+    late = (t[-1] - 6 * T, t[-1])
+    speed, k_scale = math.nan, 1.0
+    if span.sum() >= 3 and late[0] > ramp + xs[last] / cg:
+        prof = phase_profile(t, [np.asarray(p[names[i]], float) for i in np.flatnonzero(span)], xs[span], T, *late)
+        speed = prof["phase_speed"]
+        k_scale = prof["wavenumber"] / theory.wavenumber
     triple = [i for i, (x, n) in enumerate(zip(xs, names)) if i >= len(xs) - 3]
     window = max(ramp + xs[triple[-1]] / cg + 2 * T, t[-1] - 6 * T)
     refl = math.nan
     try:
         r = reflection(t, [np.asarray(p[names[i]], float) - still for i in triple], xs[triple], depth,
-                       start=window, end=window + math.floor((t[-1] - window) / T) * T, period=T)
+                       start=window, end=window + math.floor((t[-1] - window) / T) * T, period=T,
+                       wavenumber_scale=k_scale)
         refl = r["reflection_coefficient"]
     except ValueError as e:
         print(f"wave tank: reflection not measured: {e}", flush=True)
@@ -737,11 +737,11 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0) -> dict:
     ax3.plot(np.asarray(sim.log["time"]), 100 * (vol / sim.initial_volume - 1), lw=0.8)
     ax3.set_xlabel("t [s]")
     ax3.set_ylabel("volume change [%]")
-    fig.suptitle(f"Wave tank: H = {H:g} m, T = {T:g} s, d = {depth:g} m (λ = {lam:.3g} m)", fontsize=9)
+    fig.suptitle(f"Wave tank, {wm['type']}: H = {H:g} m, T = {T:g} s, d = {depth:g} m (λ = {lam:.3g} m)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out / "wave_tank.png", dpi=130)
+    fig.savefig(out / f"wave_tank_{wm['type']}.png", dpi=130)
     plt.close(fig)
-    return _figures(f"wave tank Δ={1000 * spacing:g}mm", sim, wall, target_height_m=H,
+    return _figures(f"wave tank {wm['type']} Δ={1000 * spacing:g}mm", sim, wall, target_height_m=H,
                     height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
                     height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
                     crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
@@ -830,7 +830,9 @@ def main(argv=None) -> int:
         elif name == "floating_box":
             records.append(floating_box(out, spacing=0.02, until=3.0) if a.quick else floating_box(out))
         elif name == "wave_tank":
-            records.append(wave_tank(out, spacing=0.04, until=12.0) if a.quick else wave_tank(out))
+            for file in ("case.json", "case_flap.json"):
+                records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else
+                               wave_tank(out, file=file))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:
