@@ -706,13 +706,18 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     triple = [i for i, (x, n) in enumerate(zip(xs, names)) if i >= len(xs) - 3]
     window = max(ramp + xs[triple[-1]] / cg + 2 * T, t[-1] - 6 * T)
     refl = math.nan
-    try:
-        r = reflection(t, [np.asarray(p[names[i]], float) - still for i in triple], xs[triple], depth,
-                       start=window, end=window + math.floor((t[-1] - window) / T) * T, period=T,
-                       wavenumber_scale=k_scale)
-        refl = r["reflection_coefficient"]
-    except ValueError as e:
-        print(f"wave tank: reflection not measured: {e}", flush=True)
+    periods = math.floor((t[-1] - window) / T)
+    if periods < 2:
+        print(f"wave tank: reflection not measured: the run ends at {t[-1]:.3g} s, before two whole periods after "
+              f"the wave train is steady at the probe triple ({window:.3g} s); run to {window + 2 * T:.3g} s or more",
+              flush=True)
+    else:
+        try:
+            r = reflection(t, [np.asarray(p[names[i]], float) - still for i in triple], xs[triple], depth,
+                           start=window, end=window + periods * T, period=T, wavenumber_scale=k_scale)
+            refl = r["reflection_coefficient"]
+        except ValueError as e:
+            print(f"wave tank: reflection not measured: {e}", flush=True)
     vol = np.asarray(sim.log["volume"], float)
     fig, (ax, ax2, ax3) = plt.subplots(3, 1, figsize=(6.4, 7.5))
     order = np.argsort(xs)
