@@ -8,6 +8,7 @@
 #include "greenwater/geometry.hpp"
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
+#include "greenwater/waves/wave_field.hpp"
 #include "body_bindings.hpp"
 #include "numpy_views.hpp"
 

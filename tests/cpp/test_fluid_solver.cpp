@@ -7,6 +7,7 @@
 #include "greenwater/solver/fluid_solver.hpp"
 #include "greenwater/solver/position_based_dynamics.hpp"
 #include "greenwater/solver/prescribed_motion.hpp"
+#include "greenwater/waves/wave_field.hpp"
 
 namespace gw {
 namespace {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "greenwater/parallel.hpp"
+#include "greenwater/waves/wave_field.hpp"
 #include "../instantiation_backend.hpp"
 
 namespace gw {

@@ -67,22 +67,27 @@ double wavenumber(double omega, double depth, double g) {
   return k;
 }
 
-// ---- Airy ----
+// ---- regular waves ----
 
-Airy::Airy(double height, double period, double depth, double direction, double phase, Stretching stretching, double g)
+RegularWave::RegularWave(double height, double period, double depth, double direction, double phase,
+                         Stretching stretching, double g)
     : a_(height / 2), period_(period), depth_(depth), theta_(direction), phi_(phase), g_(g), stretching_(stretching) {
   check_regular(height, period, depth);
   omega_ = 2 * pi / period;
   k_ = waves::wavenumber(omega_, depth, g);
 }
 
-double Airy::wavelength() const { return 2 * pi / k_; }
+double RegularWave::wavelength() const { return 2 * pi / k_; }
 
-double Airy::phase_at(const Vec3d& x, double t) const {
+double RegularWave::phase_at(const Vec3d& x, double t) const {
   return k_ * (x[0] * std::cos(theta_) + x[1] * std::sin(theta_)) - omega_ * t + phi_;
 }
 
-double Airy::stretched(const Vec3d& x, double t) const { return wheeler(x[2], elevation(x, t), depth_, stretching_); }
+double RegularWave::stretched(const Vec3d& x, double t) const {
+  return wheeler(x[2], elevation(x, t), depth_, stretching_);
+}
+
+// ---- Airy ----
 
 double Airy::elevation(const Vec3d& x, double t) const { return a_ * std::cos(phase_at(x, t)); }
 
@@ -112,23 +117,7 @@ double Airy::dynamic_pressure(const Vec3d& x, double t) const {  // -dphi/dt of 
 // p / rho + g z = -phi_t - |u|^2 / 2 + C, C = a^2 w^2 / (4 sinh^2 kd): the phase mean of p at z = eta
 // vanishes at second order.
 
-Stokes2::Stokes2(double height, double period, double depth, double direction, double phase, Stretching stretching,
-                 double g)
-    : a_(height / 2), period_(period), depth_(depth), theta_(direction), phi_(phase), g_(g), stretching_(stretching) {
-  check_regular(height, period, depth);
-  omega_ = 2 * pi / period;
-  k_ = waves::wavenumber(omega_, depth, g);
-}
-
-double Stokes2::wavelength() const { return 2 * pi / k_; }
-
 double Stokes2::ursell() const { return 2 * a_ * wavelength() * wavelength() / (depth_ * depth_ * depth_); }
-
-double Stokes2::phase_at(const Vec3d& x, double t) const {
-  return k_ * (x[0] * std::cos(theta_) + x[1] * std::sin(theta_)) - omega_ * t + phi_;
-}
-
-double Stokes2::stretched(const Vec3d& x, double t) const { return wheeler(x[2], elevation(x, t), depth_, stretching_); }
 
 double Stokes2::elevation(const Vec3d& x, double t) const {
   const double th = phase_at(x, t), kd = k_ * depth_, s = std::sinh(kd);

@@ -4,12 +4,16 @@
 // spiky (3.103) or a bell-shaped weighting.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
 
 #include "greenwater/types.hpp"
-#include "greenwater/waves/wave_field.hpp"
+
+namespace gw::waves {
+class WaveField;  // greenwater/waves/wave_field.hpp: the solver's headers need only the name
+}
 
 namespace gw {
 

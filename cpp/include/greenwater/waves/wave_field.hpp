@@ -41,50 +41,50 @@ class WaveField {
   virtual double time_scale() const { return 1.0; }
 };
 
-/// Linear (Airy) wave (2.43)-(2.47), finite depth.
-class Airy final : public WaveField {
+/// What a regular wave of any theory has: height, period, depth, direction and phase, the
+/// wavenumber of the linear dispersion relation, and the stretching of its kinematics.
+class RegularWave : public WaveField {
  public:
-  Airy(double height, double period, double depth, double direction = 0, double phase = 0,
-       Stretching stretching = Stretching::wheeler, double gravity = standard_gravity);
-  double elevation(const Vec3d& x, double t) const override;
-  Vec3d velocity(const Vec3d& x, double t) const override;
-  Vec3d acceleration(const Vec3d& x, double t) const override;
-  double dynamic_pressure(const Vec3d& x, double t) const override;
   double time_scale() const override { return period_; }
   double wavelength() const;
   double wavenumber() const { return k_; }
   double phase_speed() const { return omega_ / k_; }
   double angular_frequency() const { return omega_; }
 
- private:
-  double phase_at(const Vec3d& x, double t) const;
+ protected:
+  RegularWave(double height, double period, double depth, double direction, double phase, Stretching stretching,
+              double gravity);
+  double phase_at(const Vec3d& x, double t) const;   // k (x cos theta + y sin theta) - omega t + phi
   double stretched(const Vec3d& x, double t) const;  // z' at which the profile functions are evaluated
   double a_, period_, depth_, theta_, phi_, g_, omega_, k_;
   Stretching stretching_;
 };
 
-/// Stokes second-order wave (Dean & Dalrymple 1991, §11): crest-to-trough height 2a, the linear
-/// dispersion relation; a mean return flow is not added (zero mass flux is the user's current).
-class Stokes2 final : public WaveField {
+/// Linear (Airy) wave (2.43)-(2.47), finite depth.
+class Airy final : public RegularWave {
  public:
-  Stokes2(double height, double period, double depth, double direction = 0, double phase = 0,
-          Stretching stretching = Stretching::wheeler, double gravity = standard_gravity);
+  Airy(double height, double period, double depth, double direction = 0, double phase = 0,
+       Stretching stretching = Stretching::wheeler, double gravity = standard_gravity)
+      : RegularWave(height, period, depth, direction, phase, stretching, gravity) {}
   double elevation(const Vec3d& x, double t) const override;
   Vec3d velocity(const Vec3d& x, double t) const override;
   Vec3d acceleration(const Vec3d& x, double t) const override;
   double dynamic_pressure(const Vec3d& x, double t) const override;
-  double time_scale() const override { return period_; }
-  double wavelength() const;
-  double wavenumber() const { return k_; }
-  double phase_speed() const { return omega_ / k_; }
+};
+
+/// Stokes second-order wave (Dean & Dalrymple 1991, §11): crest-to-trough height 2a, the linear
+/// dispersion relation; a mean return flow is not added (zero mass flux is the user's current).
+class Stokes2 final : public RegularWave {
+ public:
+  Stokes2(double height, double period, double depth, double direction = 0, double phase = 0,
+          Stretching stretching = Stretching::wheeler, double gravity = standard_gravity)
+      : RegularWave(height, period, depth, direction, phase, stretching, gravity) {}
+  double elevation(const Vec3d& x, double t) const override;
+  Vec3d velocity(const Vec3d& x, double t) const override;
+  Vec3d acceleration(const Vec3d& x, double t) const override;
+  double dynamic_pressure(const Vec3d& x, double t) const override;
   /// Ursell number H lambda^2 / d^3: Stokes second order is meant for U < ~26 (Le Mehaute).
   double ursell() const;
-
- private:
-  double phase_at(const Vec3d& x, double t) const;
-  double stretched(const Vec3d& x, double t) const;
-  double a_, period_, depth_, theta_, phi_, g_, omega_, k_;
-  Stretching stretching_;
 };
 
 /// A uniform current: eta = 0, u = U.
