@@ -141,8 +141,11 @@ relaxation_zones.NAME              a box in which the fluid velocity is blended 
                                    waves section) | "still" (u = 0: an absorbing zone) | "outgoing"
                                    (normal outflow only, in front of an open boundary); weighting
                                    "exponential" (3.102) | "spiky" (3.103) | "bell" ["exponential"];
-                                   beta [3.5]; velocity [true]; source: also blend the pressure
-                                   equation's source with 0 [false]
+                                   beta [3.5]; rate: 1/s, > 0 makes the zone a sponge that blends by
+                                   exp(-rate (1 - alpha) dt) each step, its damping independent of the
+                                   step (absorbing zones: docs/decisions/024-absorbing-zones.md) [None:
+                                   (3.101) once per step]; velocity [true]; source: also blend the
+                                   pressure equation's source with 0 [false]
 probes                             pressure probes, list of d-points [[]]
 wave_probes                        free-surface elevation along the vertical (last coordinate)
                                    line through each point, list of d-points [[]]
