@@ -63,6 +63,21 @@ waves::Spectrum spectrum_of(const std::string& s) {
   throw py::value_error("spectrum must be 'jonswap' or 'pierson_moskowitz', not '" + s + "'");
 }
 
+/// A regular wave's class: built from height, period, depth, direction, phase, stretching, gravity.
+template <class W>
+py::class_<W, WaveField, std::shared_ptr<W>> bind_regular(py::module_& m, const char* name) {
+  py::class_<W, WaveField, std::shared_ptr<W>> c(m, name);
+  c.def(py::init([](double h, double T, double d, double dir, double ph, const std::string& s, double g) {
+         return std::make_shared<W>(h, T, d, dir, ph, stretching_of(s), g);
+       }),
+       py::arg("height"), py::arg("period"), py::arg("depth"), py::arg("direction"), py::arg("phase"),
+       py::arg("stretching"), py::arg("gravity"))
+      .def_property_readonly("wavelength", &W::wavelength)
+      .def_property_readonly("wavenumber", &W::wavenumber)
+      .def_property_readonly("phase_speed", &W::phase_speed);
+  return c;
+}
+
 }  // namespace
 
 void bind_waves(py::module_& parent) {
@@ -74,25 +89,8 @@ void bind_waves(py::module_& parent) {
            [](const WaveField& f, const Points& x, double t) { return vector_over(f, x, t, &WaveField::acceleration); })
       .def("dynamic_pressure",
            [](const WaveField& f, const Points& x, double t) { return scalar_over(f, x, t, &WaveField::dynamic_pressure); });
-  py::class_<waves::Airy, WaveField, std::shared_ptr<waves::Airy>>(m, "Airy")
-      .def(py::init([](double h, double T, double d, double dir, double ph, const std::string& s, double g) {
-             return std::make_shared<waves::Airy>(h, T, d, dir, ph, stretching_of(s), g);
-           }),
-           py::arg("height"), py::arg("period"), py::arg("depth"), py::arg("direction"), py::arg("phase"),
-           py::arg("stretching"), py::arg("gravity"))
-      .def_property_readonly("wavelength", &waves::Airy::wavelength)
-      .def_property_readonly("wavenumber", &waves::Airy::wavenumber)
-      .def_property_readonly("phase_speed", &waves::Airy::phase_speed);
-  py::class_<waves::Stokes2, WaveField, std::shared_ptr<waves::Stokes2>>(m, "Stokes2")
-      .def(py::init([](double h, double T, double d, double dir, double ph, const std::string& s, double g) {
-             return std::make_shared<waves::Stokes2>(h, T, d, dir, ph, stretching_of(s), g);
-           }),
-           py::arg("height"), py::arg("period"), py::arg("depth"), py::arg("direction"), py::arg("phase"),
-           py::arg("stretching"), py::arg("gravity"))
-      .def_property_readonly("wavelength", &waves::Stokes2::wavelength)
-      .def_property_readonly("wavenumber", &waves::Stokes2::wavenumber)
-      .def_property_readonly("phase_speed", &waves::Stokes2::phase_speed)
-      .def_property_readonly("ursell", &waves::Stokes2::ursell);
+  bind_regular<waves::Airy>(m, "Airy");
+  bind_regular<waves::Stokes2>(m, "Stokes2").def_property_readonly("ursell", &waves::Stokes2::ursell);
   py::class_<waves::UniformCurrent, WaveField, std::shared_ptr<waves::UniformCurrent>>(m, "UniformCurrent")
       .def(py::init([](double u, double v, double w) { return std::make_shared<waves::UniformCurrent>(Vec3d(u, v, w)); }),
            py::arg("u"), py::arg("v"), py::arg("w"));

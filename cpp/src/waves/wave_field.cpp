@@ -182,6 +182,11 @@ double unscaled_m0(Spectrum spectrum, double wp, double gamma) {
   return sum * h / 3;
 }
 
+/// k (x cos theta + y sin theta) - omega t + phi of one component.
+double component_phase(const WaveComponent& w, const Vec3d& x, double t) {
+  return w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+}
+
 void check_sea(double hs, double tp, double gamma) {
   require(hs >= 0 && std::isfinite(hs), "significant wave height must be >= 0 m");
   require(tp > 0 && std::isfinite(tp), "peak period must be > 0 s");
@@ -240,8 +245,7 @@ double Irregular::time_scale() const {
 double Irregular::elevation(const Vec3d& x, double t) const {
   double eta = 0;
   for (const auto& w : c_)
-    eta += w.amplitude * std::cos(w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) -
-                                  w.omega * t + w.phase);
+    eta += w.amplitude * std::cos(component_phase(w, x, t));
   return eta;
 }
 
@@ -251,7 +255,7 @@ Vec3d Irregular::velocity(const Vec3d& x, double t) const {
   const double z = stretched(x, t);
   Vec3d u = Vec3d::Zero();
   for (const auto& w : c_) {
-    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    const double th = component_phase(w, x, t);
     const Profiles p = profiles(w.wavenumber, z, depth_);
     const double uh = w.amplitude * w.omega * p.cs * std::cos(th);
     u += Vec3d(uh * std::cos(w.direction), uh * std::sin(w.direction), w.amplitude * w.omega * p.ss * std::sin(th));
@@ -264,7 +268,7 @@ Vec3d Irregular::acceleration(const Vec3d& x, double t) const {
   Vec3d a = Vec3d::Zero(), dudz = Vec3d::Zero();  // du/dt at the stretched z, and du/dz'
   double eta = 0, eta_t = 0;
   for (const auto& w : c_) {
-    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    const double th = component_phase(w, x, t);
     const Profiles p = profiles(w.wavenumber, z, depth_);
     const double ah = w.amplitude * w.omega * w.omega * p.cs * std::sin(th);
     a += Vec3d(ah * std::cos(w.direction), ah * std::sin(w.direction), -w.amplitude * w.omega * w.omega * p.ss * std::cos(th));
@@ -281,7 +285,7 @@ double Irregular::dynamic_pressure(const Vec3d& x, double t) const {
   const double z = stretched(x, t);
   double p = 0;
   for (const auto& w : c_) {
-    const double th = w.wavenumber * (x[0] * std::cos(w.direction) + x[1] * std::sin(w.direction)) - w.omega * t + w.phase;
+    const double th = component_phase(w, x, t);
     p += g_ * w.amplitude * profiles(w.wavenumber, z, depth_).cc * std::cos(th);
   }
   return p;
