@@ -195,7 +195,7 @@ def dam_break_case() -> dict:
             # least one every Delta T = 0.02 wherever a step is shorter than Delta T = 0.01
             "sample_dt": 0.01 / scale,
             "time_scale": scale,
-            "resolutions": {"5k": a / 50, "20k": a / 100, "80k": a / 200}}
+            "resolutions": {"1k": a / 25, "5k": a / 50, "20k": a / 100, "80k": a / 200}}
 
 
 def lobovsky_case() -> dict:

@@ -76,6 +76,7 @@ def log(msg: str) -> None:
 
 def main(argv=None) -> int:
     a = parse(argv)
+    a.output = a.output.resolve()  # the children run in their own work folders
     a.output.mkdir(parents=True, exist_ok=True)
     runs_path = a.output / "runs.jsonl"
     done = {harness.run_key(r) for r in harness.read_jsonl(runs_path) if r.get("status") != "failed_to_install"}

@@ -138,6 +138,7 @@ def parse(argv=None):
 
 def main(argv=None) -> int:
     a = parse(argv)
+    a.output = a.output.resolve()  # the children run in their own work folders
     a.output.mkdir(parents=True, exist_ok=True)
     path = a.output / "stability.jsonl"
     if not a.report_only:

@@ -237,26 +237,33 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
     const VecQ a = factor * (es.eigenvectors() * (es.eigenvectors().transpose() * g).cwiseQuotient(ev));
     for (int k = 0; k < nq; ++k) curvature_[static_cast<std::size_t>(i) * nq + k] = Real(a[k]);
   };
+  const bool store = v == LaplacianVariant::sum && options_.storage == PoissonStorage::stored;
+  std::vector<Real> stored(store ? static_cast<std::size_t>(nb.entries()) : 0, Real(0));
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     const auto k = bc_.kind[i];
     if (k == BoundaryCondition::interior) {
       double total = 0;
       if (v == LaplacianVariant::sum) {
         // S_i of (3.36), then beta_i 2d / S_i, then the row's off-diagonal sum (3.57); the
-        // weighting is resolved at compile time (the same values as interior_coefficients)
+        // weighting is resolved at compile time. Each pair's weight is evaluated once, and with
+        // stored storage the row's coefficients a_ij (3.57) are written here, scaled below: the
+        // set-up is one pass over the neighbours, not three.
         visit_weighting(kl, [&](auto weighting) {
           using K = decltype(weighting);
-          auto w = [h](double r) {
-            const double q = r / h;
-            return q < 0.0 || q >= 1.0 ? 0.0 : K::w(q);
-          };
+          const Index begin = nb.offsets[i], end = nb.offsets[i + 1];
+          thread_local std::vector<double> w;
+          w.resize(static_cast<std::size_t>(end - begin));
+          for (Index e = begin; e < end; ++e) {
+            const double q = double((x[nb.indices[e]] - x[i]).norm()) / h;
+            w[e - begin] = q < 0.0 || q >= 1.0 ? 0.0 : K::w(q);
+          }
           auto s_of = [&](const Vec<Dim, Real>& bo) {
             double s = 0;
-            for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+            for (Index e = begin; e < end; ++e) {
               const Vec<Dim, Real> xk = x[nb.indices[e]] - x[i];
               const double xb = double(xk.dot(bo));
               const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
-              s += w(double(xk.norm())) * double(xk.squaredNorm()) * c;
+              s += w[e - begin] * double(xk.squaredNorm()) * c;
             }
             return s;
           };
@@ -268,11 +275,13 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
           }
           laplacian_factor_[i] = s > 0.0 ? Real(double(beta_[i]) * 2.0 * Dim / s) : Real(0);
           const double lf = double(laplacian_factor_[i]);
-          for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e) {
+          for (Index e = begin; e < end; ++e) {
             const Vec<Dim, Real> xij = x[nb.indices[e]] - x[i];
             const double xb = double(xij.dot(bo_[i]));
             const double c = 1.0 - (clip_[i] && xb > 1.0 ? 1.0 : xb);
-            total += w(double(xij.norm())) * (lf * c + double(grad_term_[i].dot(xij)));
+            const double a = w[e - begin] * (lf * c + double(grad_term_[i].dot(xij)));
+            total += a;
+            if (store) stored[static_cast<std::size_t>(e)] = Real(a);
           }
         });
       } else {
@@ -313,11 +322,13 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
   if (v != LaplacianVariant::sum) {
     csr_ = assemble();
     assembled_ = true;
-  } else if (options_.storage == PoissonStorage::stored) {
-    std::vector<Real> c(static_cast<std::size_t>(nb.entries()));
-    const SumRows rows{*this};
-    visit_weighting(kl, typename SumRows::Store{rows, c.data()});
-    coefficients_ = std::move(c);
+  } else if (store) {  // s_i a_ij: the row scale on the coefficients written above (boundary rows keep 0)
+    parallel_for(backend::OpenMP{}, n_, [&](Index i) {
+      const bool interior = bc_.kind[i] == BoundaryCondition::interior;
+      for (Index e = nb.offsets[i]; e < nb.offsets[i + 1]; ++e)
+        stored[static_cast<std::size_t>(e)] = interior ? scale_[i] * stored[static_cast<std::size_t>(e)] : Real(0);
+    });
+    coefficients_ = std::move(stored);
   }
   parallel_for_dynamic(backend::OpenMP{}, n_, [&](Index i) {
     if (v == LaplacianVariant::sum && bc_.kind[i] == BoundaryCondition::interior) return;  // set above
@@ -532,14 +543,6 @@ struct PoissonOperator<Dim, Real, B>::SumRows {
       else
         parallel_for(B{}, s.op.n_,
                      SumPoissonStoredApplyKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), s.op.coefficients_.data(), u, y});
-    }
-  };
-  struct Store {
-    const SumRows& s;
-    Real* coefficients;
-    template <class K>
-    void operator()(K) const {
-      parallel_for(B{}, s.op.n_, SumPoissonCoefficientKernel<Dim, Real, K>{s.x(), s.nb(), s.inv_h(), s.data(), coefficients});
     }
   };
 };

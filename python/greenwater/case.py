@@ -42,8 +42,9 @@ pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrc
 pressure_solver.max_iterations     integer, 1 <= x <= 1e6 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
-                                   multigrid; auto: amg for clouds with a free surface of 10k+
-                                   points in 2D, 50k+ in 3D, jacobi otherwise (docs/decisions/010-amg-preconditioner.md)
+                                   multigrid; auto: amg for clouds with a free surface of 3k+
+                                   points in 2D, 50k+ in 3D, jacobi otherwise (docs/decisions/010-amg-preconditioner.md,
+                                   025-sound-speed-mach-0.1.md)
 pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "auto" | "none" |
                                    "all" | "next_to_dirichlet" ["auto": "all" for a confined flow
                                    (free_surface.detect false; the 50^2 cavity's v profile 0.068 rms
@@ -97,23 +98,27 @@ divergence_damping.wall_layers     no (3.65) source within this distance of a wa
                                    >= 0 (the damping is anti-damped there, docs/decisions/007-no-damping-source-in-the-wall-band.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
                                    away from the free surface (what the PBD leaves of a compression),
-                                   >= 0, or "auto": 0.02 with a free surface, 0.05 for a confined
+                                   >= 0, or "auto": 0.01 with a free surface, 0.05 for a confined
                                    flow (free_surface.detect false) ["auto";
-                                   docs/decisions/001-pbd-velocity-density-source-and-step.md]
+                                   docs/decisions/001-pbd-velocity-density-source-and-step.md,
+                                   025-sound-speed-mach-0.1.md: the velocity it leaves behind grows
+                                   as the step shrinks]
 divergence_damping.sound_speed     pressure propagation speed c_S of eq. (3.69), m/s, > 0, or 0
-                                   (incompressible) or "auto": 6 sqrt(g H), H the initial fluid
-                                   height (0 without gravity), or, when larger, 6 U for a moving
+                                   (incompressible) or "auto": 20 sqrt(g H), H the initial fluid
+                                   height (0 without gravity), or, when larger, 20 U for a moving
                                    tank that holds the fluid (U its fastest wall point over the
                                    run: the flow it drives reaches about twice its speed, and c_S
-                                   stays three times the flow's, as 6 sqrt(g H) is for a dam
-                                   break's 2 sqrt(g H)) and 30 U for a body the fluid is outside
+                                   stays ten times the flow's, as 20 sqrt(g H) is for a dam
+                                   break's 2 sqrt(g H): Mach 0.1, so the rows' compressibility
+                                   leaves the flow unchanged,
+                                   docs/decisions/025-sound-speed-mach-0.1.md) and 30 U for a body the fluid is outside
                                    of (a free body: its initial speed), whose entry spreads the
                                    wetted surface several times faster than it moves
                                    (docs/decisions/019-free-body-coupling.md). Interior rows become
                                    lap p - (p - p_n)/(c_S dt)^2 = rho lambda_F div u: an impact's
                                    pressure builds over a few steps instead of overshooting
-                                   (Lobovsky 2D: impact noise / 6, docs/decisions/012-quasi-compressible-pressure-rows.md). Keep it
-                                   above ~3 times the fastest flow speed; where the flow is not
+                                   (Lobovsky 2D: impact noise / 2, docs/decisions/012-quasi-compressible-pressure-rows.md). Keep it
+                                   above ~10 times the fastest flow speed; where the flow is not
                                    driven by gravity (a body entering still water) set it
                                    (summary.json: max_speed_over_sound_speed) ["auto"]
 output.directory                   results folder, relative to the case file [None: the CLI's]

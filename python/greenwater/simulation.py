@@ -176,7 +176,8 @@ class Simulation:
                  for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
         # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto":
-        # 6 U for a tank that holds the fluid and moves with it, 30 U for a body the fluid is
+        # 20 U for a tank that holds the fluid and moves with it (the flow it drives reaches about
+        # 2 U: Mach 0.1, docs/decisions/025-sound-speed-mach-0.1.md), 30 U for a body the fluid is
         # outside of (it enters or crosses the water; docs/decisions/019-free-body-coupling.md)
         laws, self.body_speed, body_sound_speed = {}, 0.0, 0.0
         free = {}
@@ -184,7 +185,7 @@ class Simulation:
         for bname, b in c["bodies"].items():
             specs = [(c["patches"][p], d) for p in b["patches"]]
             holds = any(bool(core_patch[p].inside(points[:1])[0]) for p in b["patches"])
-            factor = 6.0 if holds else 30.0
+            factor = 20.0 if holds else 30.0
             before = self.body_speed
             if b["free"] is not None:  # moved by its loads (free_body.hpp)
                 try:
@@ -217,7 +218,7 @@ class Simulation:
         self._solver = build(solver_settings(c, core_settings))
         if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in (core_settings or {})
                 and body_sound_speed > self._solver.settings.sound_speed):
-            # "auto" with moving bodies: c_S = max(6 sqrt(g H), 6 U_tank, 30 U_body) (case.py)
+            # "auto" with moving bodies: c_S = max(20 sqrt(g H), 20 U_tank, 30 U_body) (case.py)
             self._solver = build(solver_settings(c, {**(core_settings or {}), "sound_speed": body_sound_speed}))
         # moving bodies: their laws from the case (greenwater.bodies)
         solid_index = {n: i for i, (n, _) in enumerate(solids)}
@@ -283,7 +284,7 @@ class Simulation:
         if c["device"] == "gpu":
             warnings.warn('device "gpu": the flow solver runs on the CPU (OpenMP) in this version; running on the CPU',
                           stacklevel=3)
-        # the settings the solver runs with, "auto" resolved (divergence_damping.sound_speed: 6 sqrt(g H))
+        # the settings the solver runs with, "auto" resolved (divergence_damping.sound_speed: 20 sqrt(g H))
         self.settings = self._solver.settings
         self.sound_speed = float(self.settings.sound_speed)
         self.probe_names = list(c["probe_names"])

@@ -273,12 +273,12 @@ def test_a_translating_tank_in_its_own_frame_gives_the_moving_walls_loads():
 
 
 def test_auto_sound_speed_follows_the_fastest_body():
-    # c_S "auto" = max(6 sqrt(g H), 6 U_body): a tank swayed at 2 m/s peak over 12 cm of water
+    # c_S "auto" = max(20 sqrt(g H), 20 U_body): a tank swayed at 2 m/s peak over 12 cm of water
     slow = gw.Simulation(tank_case())
-    assert slow.sound_speed == pytest.approx(6 * math.sqrt(9.81 * 0.12), rel=0.1) and slow.body_speed == 0
+    assert slow.sound_speed == pytest.approx(20 * math.sqrt(9.81 * 0.12), rel=0.1) and slow.body_speed == 0
     fast = gw.Simulation(tank_case(oscillation={"period": 0.5, "direction": [2.0 * 0.5 / (2 * math.pi), 0.0]}))
     assert fast.body_speed == pytest.approx(2.0, rel=1e-3)
-    assert fast.sound_speed == pytest.approx(12.0, rel=1e-3)
+    assert fast.sound_speed == pytest.approx(40.0, rel=1e-3)
     # a rotation: the wall point farthest from the centre, |omega| r
     turn = gw.Simulation(tank_case(angular_velocity=[[0.0, 4.0]]))
     assert turn.body_speed == pytest.approx(4.0 * math.hypot(0.3, 0.15), rel=1e-6)

@@ -306,7 +306,7 @@ def test_wall_pairs_reach_the_solver_settings():
 
 def test_sound_speed_reaches_the_solver():
     # "auto" leaves the setting unset and the solver resolves it from the flood-filled fluid:
-    # 6 sqrt(g H), H the fluid's extent along gravity; a number (0: incompressible) is passed as
+    # 20 sqrt(g H), H the fluid's extent along gravity; a number (0: incompressible) is passed as
     # given; no gravity gives 0
     import math
     import greenwater as gw
@@ -323,7 +323,7 @@ def test_sound_speed_reaches_the_solver():
     for gravity, axis in (([0.0, -9.81], 1), ([-9.81, 0.0], 0)):
         sim = gw.Simulation(coarse, name="auto", gravity=gravity)
         z = np.asarray(sim.positions, float)[:, axis]
-        assert sim.sound_speed == pytest.approx(6 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-12)
+        assert sim.sound_speed == pytest.approx(20 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-12)
     assert gw.Simulation(coarse, name="still", gravity=[0.0, 0.0]).sound_speed == 0.0
     sim = gw.Simulation(coarse, name="auto")
     assert sim.summary(1.0, 0)["sound_speed"] == sim.sound_speed

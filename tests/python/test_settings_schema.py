@@ -4,6 +4,8 @@ the defaults are the core's, and the settings are typed."""
 import copy
 import json
 import math
+
+import numpy as np
 import re
 
 import pytest
@@ -186,8 +188,9 @@ def test_the_solver_resolves_the_unset_settings():
     import greenwater as gw
     sim = gw.Simulation(copy.deepcopy(BASE))
     assert sim.settings.positive_stencil == _core.PositiveStencil.none
-    assert sim.settings.density_source == 0.02
-    assert sim.settings.sound_speed > 0 and math.isfinite(sim.settings.sound_speed)
+    assert sim.settings.density_source == 0.01
+    z = np.asarray(sim.positions)[:, -1]
+    assert sim.settings.sound_speed == pytest.approx(20 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-9)
     raw = copy.deepcopy(BASE)
     raw["free_surface"] = {"detect": False}
     confined = gw.Simulation(raw).settings

@@ -18,7 +18,9 @@ using detail::require;
 
 namespace {
 
-/// The unset sound_speed: c_S = 6 sqrt(g H), H the fluid's extent along gravity; 0 without gravity.
+/// The unset sound_speed: c_S = 20 sqrt(g H), H the fluid's extent along gravity; 0 without gravity.
+/// A column of height H reaches 2 sqrt(g H), so the Mach number stays near 0.1 and the rows'
+/// compressibility, O(Ma^2), leaves the flow unchanged (docs/decisions/025-sound-speed-mach-0.1.md).
 template <int Dim, class Real>
 double gravity_wave_sound_speed(const std::vector<Vec<Dim, Real>>& points, const std::array<double, 3>& gravity) {
   double gn = 0;
@@ -32,7 +34,7 @@ double gravity_wave_sound_speed(const std::vector<Vec<Dim, Real>>& points, const
     lo = std::min(lo, z);
     hi = std::max(hi, z);
   }
-  return 6.0 * std::sqrt(gn * (hi - lo));
+  return 20.0 * std::sqrt(gn * (hi - lo));
 }
 
 }  // namespace
@@ -78,7 +80,7 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
   // The settings left unset take the values their comments in solver_settings.hpp give.
   if (!st.positive_stencil)
     st.positive_stencil = st.detect_free_surface ? PositiveStencil::none : PositiveStencil::all;
-  if (!st.density_source) st.density_source = st.detect_free_surface ? 0.02 : 0.05;
+  if (!st.density_source) st.density_source = st.detect_free_surface ? 0.01 : 0.05;
   if (!st.sound_speed) st.sound_speed = gravity_wave_sound_speed<Dim, Real>(points, st.gravity);
 
   delta_ = Real(st.spacing);

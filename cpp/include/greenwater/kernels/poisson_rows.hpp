@@ -104,29 +104,6 @@ struct SumPoissonApplyKernel {
   }
 };
 
-/// Writes the interior coefficients (3.57) into an array aligned with the neighbour lists.
-template <int Dim, class Real, class K>
-struct SumPoissonCoefficientKernel {
-  const Vec<Dim, Real>* x;
-  NeighbourView nb;
-  Real inv_radius;
-  SumPoissonRowData<Dim, Real> d;
-  Real* coefficients;
-
-  GW_HOST_DEVICE void operator()(Index i) const {
-    const Vec<Dim, Real> xi = x[i];
-    const bool interior = d.kind[i] == 0;
-    const Vec<Dim, Real> bo = d.bo[i];
-    const Vec<Dim, Real> g = d.grad_term[i];
-    const Real lf = d.laplacian_factor[i];
-    const bool clip = d.clip[i] != 0;
-    Index e = nb.offsets[i];
-    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index, const Vec<Dim, Real>& xij, Real r) {
-      coefficients[e++] = interior ? d.scale[i] * sum_coefficient<Dim, Real, K>(clip, bo, g, lf, xij, r, inv_radius) : Real(0);
-    });
-  }
-};
-
 /// y = A u from stored interior coefficients: no weight evaluation in the product.
 template <int Dim, class Real, class K>
 struct SumPoissonStoredApplyKernel {

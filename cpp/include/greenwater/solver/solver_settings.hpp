@@ -23,9 +23,10 @@ enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
 enum class PbdVelocity { keep = 0, take_back = 1, projection = 2 };
 
 /// Preconditioner of the pressure solve (§4.2.4).
-/// automatic: amg for systems with a Dirichlet point of at least 10k rows in 2D and 50k in 3D,
+/// automatic: amg for systems with a Dirichlet point of at least 3k rows in 2D and 50k in 3D,
 /// jacobi otherwise (measured, docs/decisions/010-amg-preconditioner.md: 2D x1.68 at 20k and
-/// x2.48 at 80k points, x1.13 at 5k; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k);
+/// x2.48 at 80k points; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k; and with c_S = 20 sqrt(g H),
+/// 2D x1.23 at 5k, docs/decisions/025-sound-speed-mach-0.1.md);
 /// jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
 /// (krylov/amg.hpp), rebuilt every step; none.
 enum class Preconditioner { automatic = 0, jacobi, amg, none };
@@ -91,14 +92,18 @@ struct SolverSettings {
   double lambda_b = 0.25;           // boundary feedback of (3.75): the error e_{n+1} = -lambda_b e_n (pressure_boundary.cpp)
   // Pressure propagation speed c_S (m/s, (3.69)) of the quasi-compressible interior rows
   // lap p - (p - p_n) / (c_S dt)^2 = rho lambda_F div u (pressure_equation.cpp); 0: incompressible.
-  // Unset: 6 sqrt(g H), H the initial fluid's extent along gravity (0 without gravity): sqrt(g H)
+  // Unset: 20 sqrt(g H), H the initial fluid's extent along gravity (0 without gravity): sqrt(g H)
   // is the speed scale a column of height H reaches (a dam-break front runs at ~2 sqrt(g H)).
-  // Lobovsky 2D, 10 runs each at 5 mm (docs/decisions/012-quasi-compressible-pressure-rows.md):
-  // c_S = 5 / 7.5 / 10 / 15 / 20 / 30 m/s gave impact noise 48 / 34 / 43 / 45 / 55 / 95 Pa
-  // against 193 Pa incompressible; below 7.5 m/s the impulse falls and the step shrinks.
+  // c_S = 20 sqrt(g H) keeps the Mach number near 0.1: the 2D dam break's front is then the
+  // incompressible one (0.007 a off the converged front at 5 000 points; 6 sqrt(g H): 0.028), and
+  // the Lobovsky impact noise stays 2-3 times below the incompressible rows'
+  // (docs/decisions/025-sound-speed-mach-0.1.md, 012-quasi-compressible-pressure-rows.md).
   std::optional<double> sound_speed;
-  // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.02 with a free
-  // surface, 0.05 for a confined flow (docs/decisions/001-pbd-velocity-density-source-and-step.md:
+  // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.01 with a free
+  // surface, 0.05 for a confined flow. The source leaves behind a velocity of ~kappa e / dt per
+  // step, so its effect grows as the step shrinks: at 20 000 points the dam-break front ran
+  // 0.056 / 0.042 / 0.025 a off the converged one with kappa 0.02 / 0.015 / 0.01
+  // (docs/decisions/025-sound-speed-mach-0.1.md; 001-pbd-velocity-density-source-and-step.md:
   // without it the PBD leaves a falling column compressed by 4-5 %; 0.05 stirs the 3D still-water
   // tank; the confined cavity collapses without it and is closest to Ghia's profiles at 0.05).
   std::optional<double> density_source;
