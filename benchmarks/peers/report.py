@@ -135,29 +135,36 @@ def cost_exponent(particles, cost) -> float | None:
 
 
 def chart_pareto(recs: list, out: Path) -> Path | None:
+    """Error against cost: every solver's default series with its bulk front too, and
+    greenwater's knob variants as thinner lines of their own colour (legend beside the axes)."""
     groups = _series(recs)
     if not groups:
         return None
+    from matplotlib import colormaps
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(7.5, 5.5))
+    fig = Figure(figsize=(12, 6))
     ax = fig.subplots()
-    for name, runs in sorted(groups.items()):
+    colours = colormaps["tab20"].colors
+    for k, (name, runs) in enumerate(sorted(groups.items(), key=lambda g: ("[" in g[0], g[0]))):
+        variant = "[" in name
         x = [r["wall_s_per_sim_s"] for r in runs]
         y = [r["measures"]["converged_front_rms"] for r in runs]
-        line, = ax.loglog(x, y, "o-", label=name + " (foremost particle)")
+        colour = colours[(2 * k) % 20 if k < 10 else (2 * k + 1) % 20]
+        ax.loglog(x, y, "o-", color=colour, lw=1.0 if variant else 2.2, ms=4 if variant else 7,
+                  label=name + ("" if variant else " (foremost particle)"))
         for r, xi, yi in zip(runs, x, y):
             ax.annotate(r["resolution"], (xi, yi), textcoords="offset points", xytext=(4, 4), fontsize=7)
         bulk = [(xi, r["measures"].get("converged_front_bulk_rms")) for r, xi in zip(runs, x)]
         bulk = [(xi, yi) for xi, yi in bulk if yi is not None]
-        if bulk:
-            ax.loglog(*zip(*bulk), "s--", color=line.get_color(), mfc="none", label=name + " (bulk front)")
+        if bulk and not variant:
+            ax.loglog(*zip(*bulk), "s--", color=colour, mfc="none", label=name + " (bulk front)")
     ax.set_xlabel("wall seconds per simulated second (same machine, same harness run)\n"
                   "foremost particle: spray included; bulk front: the last bottom bin at least half full, "
                   "as interFoam's cells", fontsize=8)
     ax.set_ylabel("front x/a: RMS off the converged interFoam 320² front, T = 0.4-2.8")
     ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax.set_title("Dam break 2D: error against cost (lower left is better)")
     path = out / "pareto.png"
     fig.savefig(path, dpi=150, bbox_inches="tight")
