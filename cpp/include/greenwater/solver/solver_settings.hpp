@@ -95,8 +95,8 @@ struct SolverSettings {
   // Unset: 20 sqrt(g H), H the initial fluid's extent along gravity (0 without gravity): sqrt(g H)
   // is the speed scale a column of height H reaches (a dam-break front runs at ~2 sqrt(g H)).
   // c_S = 20 sqrt(g H) keeps the Mach number near 0.1: the 2D dam break's front is then the
-  // incompressible one (0.007 a off the converged front at 5 000 points; 6 sqrt(g H): 0.028), and
-  // the Lobovsky impact noise stays 2-3 times below the incompressible rows'
+  // incompressible one (0.007 a off the converged front at 5 000 points with kappa 0.02 as with
+  // c_S = 0; 6 sqrt(g H): 0.028), and the Lobovsky impact noise stays below the incompressible rows'
   // (docs/decisions/025-sound-speed-mach-0.1.md, 012-quasi-compressible-pressure-rows.md).
   std::optional<double> sound_speed;
   // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.01 with a free
