@@ -105,6 +105,8 @@ void bind_settings(py::module_& m) {
   field(c, names, "lambda_b", &S::lambda_b);
   field(c, names, "sound_speed", &S::sound_speed);
   field(c, names, "density_source", &S::density_source);
+  field(c, names, "density_correction", &S::density_correction);
+  field(c, names, "density_correction_tolerance", &S::density_correction_tolerance);
   field(c, names, "wall_damping_layers", &S::wall_damping_layers);
   field(c, names, "detect_free_surface", &S::detect_free_surface);
   field(c, names, "free_surface_threshold", &S::free_surface_threshold);

@@ -175,6 +175,7 @@ void bind(py::module_& m, const std::string& suffix) {
              d["boundary_points"] = r.boundary_points;
              d["free_surface_points"] = r.free_surface_points;
              d["iterations"] = r.iterations;
+             d["density_iterations"] = r.density_iterations;
              d["residual"] = r.residual;
              d["solver_status"] = r.solver_status;
              d["singular"] = r.singular;

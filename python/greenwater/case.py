@@ -84,6 +84,10 @@ reordering.velocity                what the PBD correction dx does to a point's 
 reordering.two_sided               the density constraint also corrects expansion (points pulled
                                    together) where no free surface is within h: quiets a still
                                    tank, slows a dam-break front (measured) [false]
+reordering.density_correction      fraction of the density error taken out per step by a global,
+                                   position-only correction (a solve on the pressure operator;
+                                   moves points, leaves velocity alone), 0 <= x <= 1, or "auto": 1
+                                   with a free surface, 0 confined ["auto"; docs/decisions/026-position-only-density-correction.md]
 free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
@@ -98,7 +102,8 @@ divergence_damping.wall_layers     no (3.65) source within this distance of a wa
                                    >= 0 (the damping is anti-damped there, docs/decisions/007-no-damping-source-in-the-wall-band.md) [1]
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
                                    away from the free surface (what the PBD leaves of a compression),
-                                   >= 0, or "auto": 0.01 with a free surface, 0.05 for a confined
+                                   >= 0, or "auto": 0 with a free surface (0.01 if
+                                   reordering.density_correction is 0), 0.05 for a confined
                                    flow (free_surface.detect false) ["auto";
                                    docs/decisions/001-pbd-velocity-density-source-and-step.md,
                                    025-sound-speed-mach-0.1.md: the velocity it leaves behind grows
@@ -241,7 +246,8 @@ CASE_DEFAULTS = {
                               ("mode", "fixed", "cfl", "min_distance", "wall_pairs", "max", "initial", "viscous")},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": _N("resolution", "compact_radius")},
-    "reordering": {k: _N("reordering", k) for k in ("iterations", "radius", "compression", "velocity", "two_sided")},
+    "reordering": {k: _N("reordering", k) for k in ("iterations", "radius", "compression", "velocity", "two_sided",
+                                                              "density_correction")},
     "free_surface": {k: _N("free_surface", k) for k in ("detect", "threshold", "scan_radius")},
     "divergence_damping": {k: _N("divergence_damping", k) for k in
                            ("lambda_c", "c_min", "lambda_b", "wall_layers", "density_source", "sound_speed")},
@@ -559,6 +565,7 @@ class _Validator:
             "compression": lambda p, x: self.number(p, x, gt=0),
             "velocity": lambda p, x: self.choice(p, x, ("keep", "take_back", "projection")),
             "two_sided": lambda p, x: self.boolean(p, x),
+            "density_correction": lambda p, x: x if x == "auto" else self.number(p, x, ge=0, le=1),
         }, unsupported=("take_back",))
         case["free_surface"], _ = self.section("free_surface", raw.get("free_surface", {}), {
             "detect": lambda p, x: self.boolean(p, x),

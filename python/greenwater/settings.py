@@ -89,6 +89,7 @@ CASE_FIELDS: dict[tuple, Field] = {
     ("reordering", "compression"): Field("compression"),
     ("reordering", "velocity"): Field("pbd_velocity", *_by_name(_core.PbdVelocity)),
     ("reordering", "two_sided"): Field("pbd_two_sided"),
+    ("reordering", "density_correction"): Field("density_correction", *_auto(float)),
 }
 
 #: The removal box: domain.min and domain.max together fill the one setting ``domain``.
@@ -96,6 +97,7 @@ DOMAIN_FIELDS = (("domain", "min"), ("domain", "max"))
 
 #: Settings with no case field, kept at the core's defaults, and why.
 INTERNAL_SETTINGS = {
+    "density_correction_tolerance": "relative residual of the density correction's solve; it takes a fraction out per step",
     "max_growth": "dt grows by at most 1.25 per step: keeps BDF2's step ratio bounded",
     "diagonal_shift": "eps_ii of §3.6.2, only fixes a singular system's constant",
     "lambda_laplacian": "lambda_L of (3.59), 1: the thesis's Neumann rows",

@@ -32,7 +32,7 @@ from greenwater.settings import solver_settings
 KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "free_surface"}
 
 _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
-               "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
+               "density_iterations", "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
 
 
 #: Largest lattice of the initial fill, in cells: a 1 m tank at 0.1 mm in 2D (1e8); beyond it the

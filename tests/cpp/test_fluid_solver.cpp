@@ -140,6 +140,43 @@ TEST(FluidSolver, StillWaterStaysHydrostatic) {
   EXPECT_NEAR(solver.fluid_volume() / 0.5, 1.0, 5e-3);
 }
 
+/// One step of a tank at rest, without gravity, whose water is squeezed to 90 % of its depth:
+/// the highest point's rise and the largest speed after the step.
+std::pair<double, double> squeezed_water_after_one_step(double density_correction) {
+  const double d = 0.05;
+  Tank t = still_tank(d);
+  for (V2& x : t.points) x.y() *= 0.9;
+  SolverSettings s;
+  s.spacing = d;
+  s.gravity = {0.0, 0.0, 0.0};
+  s.pbd_iterations = 0;  // only the density correction moves points
+  s.density_source = 0.0;
+  s.density_correction = density_correction;
+  s.density_correction_tolerance = 1e-8;
+  s.fixed_time_step = true;
+  s.time_step = 1e-3;
+  FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
+  double top = 0;
+  for (const V2& x : t.points) top = std::max(top, x.y());
+  const StepReport r = solver.step();
+  double after = 0;
+  for (Index i = 0; i < solver.fluid_size(); ++i) after = std::max(after, solver.cloud().position[i].y());
+  return {after - top, r.max_speed};
+}
+
+TEST(FluidSolver, DensityCorrectionMovesPointsAndLeavesTheVelocity) {
+  // Without gravity and at rest, the pressure is zero and nothing else moves the points: the
+  // correction alone lifts the squeezed water towards its depth (the bulk's 10 % deficit is
+  // taken out within h of the surface only through the potential), the velocity stays zero.
+  const auto [rise_off, speed_off] = squeezed_water_after_one_step(0.0);
+  const auto [rise, speed] = squeezed_water_after_one_step(1.0);
+  EXPECT_EQ(rise_off, 0.0);
+  EXPECT_EQ(speed_off, 0.0);
+  EXPECT_EQ(speed, 0.0);
+  EXPECT_GT(rise, 0.01);  // of the 0.05 m squeezed out
+  EXPECT_LT(rise, 0.05);
+}
+
 /// The first step's pressure on the lattice at rest against rho g (H - y) at every fluid point,
 /// relative to rho g H.
 double hydrostatic_error(const std::string& positive_stencil) {

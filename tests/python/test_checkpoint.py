@@ -18,7 +18,7 @@ from greenwater import checkpoint
 from greenwater.output import read_log, read_probes
 
 CASE_2D = {
-    "name": "case", "dimensions": 2, "end_time": 0.3,
+    "name": "case", "dimensions": 2, "end_time": 0.5,
     "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[0.1, 0.1]]},
     "resolution": {"spacing": 0.025},
     "patches": {

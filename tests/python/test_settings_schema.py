@@ -61,6 +61,7 @@ ALTERNATIVES = {
     ("divergence_damping", "lambda_b"): 0.5,
     ("divergence_damping", "wall_layers"): 2.0,
     ("divergence_damping", "density_source"): 0.1,
+    ("reordering", "density_correction"): 0.5,
     ("divergence_damping", "sound_speed"): 12.0,
 }
 #: Case fields the Python layer consumes itself (set-up, output), never the core's settings.
@@ -188,10 +189,11 @@ def test_the_solver_resolves_the_unset_settings():
     import greenwater as gw
     sim = gw.Simulation(copy.deepcopy(BASE))
     assert sim.settings.positive_stencil == _core.PositiveStencil.none
-    assert sim.settings.density_source == 0.01
+    assert sim.settings.density_correction == 1.0 and sim.settings.density_source == 0.0
     z = np.asarray(sim.positions)[:, -1]
     assert sim.settings.sound_speed == pytest.approx(20 * math.sqrt(9.81 * (z.max() - z.min())), rel=1e-9)
     raw = copy.deepcopy(BASE)
     raw["free_surface"] = {"detect": False}
     confined = gw.Simulation(raw).settings
     assert confined.positive_stencil == _core.PositiveStencil.all and confined.density_source == 0.05
+    assert confined.density_correction == 0.0

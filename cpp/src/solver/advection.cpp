@@ -2,6 +2,7 @@
 #include "greenwater/solver/fluid_solver.hpp"
 
 #include "greenwater/kernels/momentum.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "../instantiation_backend.hpp"
 
 namespace gw {
@@ -19,6 +20,18 @@ void FluidSolver<Dim, Real, B>::advect(Real dt) {
                AdvectionKernel<Dim, Real>{st.position_order == 1 ? 1 : 2, st.position_order == 3 && history, dt,
                                           cloud_.velocity.data(), state_.velocity_start.data(), cloud_.acceleration.data(),
                                           state_.acceleration_start.data(), cloud_.position.data()});
+  // The position-only density correction (SolverSettings::density_correction): x -= grad phi on
+  // this step's stencils, so div(dx) = -density_correction e; the velocity is left alone. Points
+  // whose gradient stencil is degenerate (isolated, ill-conditioned) are not moved.
+  if (!state_.density_potential.empty()) {
+    BackendOperators<B, Dim, Real>& ops = *state_.operators;
+    const Index n = cloud_.size();
+    std::vector<VecT> g(static_cast<std::size_t>(n));
+    ops.launch_gradient(state_.weighting.gradient, StridedSpan<const Real>{state_.density_potential.data(), n, 1}, g.data());
+    const ConstStencilView<Dim, Real> stencil = ops.stencil_view(state_.weighting.gradient);
+    for (Index i = 0; i < nf; ++i)
+      if ((stencil.quality[i] & (stencil_isolated | stencil_ill_conditioned)) == 0) cloud_.position[i] -= g[i];
+  }
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::advect(R);

@@ -73,6 +73,10 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
           "SolverSettings.sound_speed must be >= 0 (m/s; 0 for incompressible)");
   require(!st.density_source || (*st.density_source >= 0 && std::isfinite(*st.density_source)),
           "SolverSettings.density_source must be >= 0");
+  require(!st.density_correction || (*st.density_correction >= 0 && *st.density_correction <= 1),
+          "SolverSettings.density_correction must lie in [0, 1] (the fraction of the density error taken out per step)");
+  require(st.density_correction_tolerance > 0 && st.density_correction_tolerance < 1,
+          "SolverSettings.density_correction_tolerance must lie in (0, 1)");
   require(walls_.size() == patches_.size(), "one wall condition per solid patch");
   require(!points.empty(), "no fluid points: check fluid.flood_points and the patches");
   for (const auto& p : patches_) require(p.type() == PatchType::solid, "patch '" + p.name() + "' is not solid");
@@ -80,7 +84,8 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
   // The settings left unset take the values their comments in solver_settings.hpp give.
   if (!st.positive_stencil)
     st.positive_stencil = st.detect_free_surface ? PositiveStencil::none : PositiveStencil::all;
-  if (!st.density_source) st.density_source = st.detect_free_surface ? 0.01 : 0.05;
+  if (!st.density_correction) st.density_correction = st.detect_free_surface ? 1.0 : 0.0;
+  if (!st.density_source) st.density_source = !st.detect_free_surface ? 0.05 : *st.density_correction > 0 ? 0.0 : 0.01;
   if (!st.sound_speed) st.sound_speed = gravity_wave_sound_speed<Dim, Real>(points, st.gravity);
 
   delta_ = Real(st.spacing);

@@ -93,6 +93,34 @@ void FluidSolver<Dim, Real, B>::assemble_pressure_equation(Real dt, StepReport& 
   }
   state_.rhs.resize(static_cast<std::size_t>(n));
   state_.poisson->right_hand_side(state_.values.data(), state_.rhs.data());
+  // The position-only density correction (SolverSettings::density_correction) on the same operator with
+  // homogeneous conditions: phi = 0 where p is given, no flux through the walls. A row that
+  // became Dirichlet above loses its source; a confined flow's sources are shifted to mean zero
+  // (the walls take no flux). The right-hand side is linear in the values, so the relaxation
+  // zones' pull (a target pressure) is taken out by subtracting the rows of zero values.
+  state_.density_rhs.clear();
+  if (!state_.density_values.empty()) {
+    std::vector<Real>& v = state_.density_values;
+    double mean = 0;
+    Index interior = 0;
+    for (Index i = 0; i < n; ++i)
+      if (state_.boundary.kind[i] != BoundaryCondition::interior) {
+        v[i] = 0;
+      } else {
+        mean += double(v[i]);
+        ++interior;
+      }
+    if (rep.singular && interior > 0)
+      for (Index i = 0; i < n; ++i)
+        if (state_.boundary.kind[i] == BoundaryCondition::interior) v[i] -= Real(mean / double(interior));
+    state_.density_rhs.resize(static_cast<std::size_t>(n));
+    state_.poisson->right_hand_side(v.data(), state_.density_rhs.data());
+    if (!state_.boundary.pull.empty()) {
+      std::vector<Real> zero(static_cast<std::size_t>(n), Real(0)), b0(static_cast<std::size_t>(n));
+      state_.poisson->right_hand_side(zero.data(), b0.data());
+      for (Index i = 0; i < n; ++i) state_.density_rhs[i] -= b0[i];
+    }
+  }
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::assemble_pressure_equation(R, StepReport&);

@@ -31,16 +31,31 @@ void FluidSolver<Dim, Real, B>::solve_pressure(StepReport& rep) {
   // docs/decisions/025-sound-speed-mach-0.1.md).
   const Index amg_rows = Dim == 2 ? 3000 : 50000;
   const bool use_amg = !rep.singular && (st.preconditioner == Preconditioner::amg || (st.preconditioner == Preconditioner::automatic && n >= amg_rows));
+  // The pressure, then (density_correction > 0) the position-only density correction's phi on
+  // the same operator and preconditioner, from zero to a loose tolerance: it only has to take a
+  // fraction of the density error out, and the next step sees what is left.
+  std::vector<Real>& phi = state_.density_potential;
+  phi.clear();
+  krylov::Control loose = control;
+  loose.tolerance = st.density_correction_tolerance;
+  auto both = [&](const auto& preconditioner) {
+    kr = krylov::solve(st.solver, *state_.poisson, preconditioner, state_.rhs.data(), p.data(), control);
+    if (!state_.density_rhs.empty()) {
+      phi.assign(static_cast<std::size_t>(n), Real(0));
+      const krylov::Result kd = krylov::solve(st.solver, *state_.poisson, preconditioner, state_.density_rhs.data(), phi.data(), loose);
+      rep.density_iterations = kd.iterations;
+    }
+  };
   if (use_amg) {
-    const krylov::AmgPreconditioner<Real, B> amg(state_.poisson->assemble());
-    kr = krylov::solve(st.solver, *state_.poisson, amg, state_.rhs.data(), p.data(), control);
+    both(krylov::AmgPreconditioner<Real, B>(state_.poisson->assemble()));
   } else if (st.preconditioner != Preconditioner::none) {
-    kr = krylov::solve(st.solver, *state_.poisson, krylov::JacobiPreconditioner<Real, B>(*state_.poisson), state_.rhs.data(), p.data(), control);
+    both(krylov::JacobiPreconditioner<Real, B>(*state_.poisson));
   } else {
-    kr = krylov::solve(st.solver, *state_.poisson, krylov::IdentityPreconditioner<Real, B>{n}, state_.rhs.data(), p.data(), control);
+    both(krylov::IdentityPreconditioner<Real, B>{n});
   }
   bool finite = true;
   for (Real v : p) finite &= std::isfinite(double(v));
+  for (Real v : phi) finite &= std::isfinite(double(v));
   if (!finite) throw std::runtime_error("pressure solve produced non-finite values (" + kr.message + ") at t = " +
                                         std::to_string(time_) + " s; reduce the time step or check the case");
   rep.iterations = kr.iterations;

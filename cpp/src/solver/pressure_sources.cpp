@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "greenwater/kernels/position_based_dynamics.hpp"
 #include "greenwater/kernels/pressure_sources.hpp"
+#include "greenwater/solver/position_based_dynamics.hpp"
 #include "greenwater/operators_impl.hpp"
 #include "greenwater/parallel.hpp"
 #include "../instantiation_backend.hpp"
@@ -51,6 +53,23 @@ void FluidSolver<Dim, Real, B>::pressure_sources(Real dt) {
                  DensityErrorSourceKernel<Dim, Real>{nb, nf, free_surface_.data(), cloud_.parent.data(), density_.data(),
                                                      static_cast<Index>(density_.size()), kappa, rest_density_,
                                                      state_.values.data()});
+  }
+  // The position-only correction's rows (DensityCorrectionSourceKernel), solved after the
+  // pressure (solve_pressure) and applied by advect(). rho_i is the Wendland sum over the
+  // operators' neighbourhood h, not the PBD's h_P = 1.6 Delta: so narrow a sum reads a disordered
+  // cloud as compressed, and a correction that removes that bias each step pushes the dam-break
+  // front ahead (measured, docs/decisions/026-position-only-density-correction.md).
+  state_.density_values.clear();
+  if (*st.density_correction > 0) {
+    const Real radius = h_;
+    std::vector<Real> wide(static_cast<std::size_t>(nf));
+    parallel_for(B{}, nf,
+                 PbdDensityKernel<Dim, Real>{PbdCloud<Dim, Real>{cloud_.position.data(), nb, nf, radius, Real(0)}, wide.data()});
+    state_.density_values.assign(static_cast<std::size_t>(n), Real(0));
+    parallel_for(B{}, nf,
+                 DensityCorrectionSourceKernel<Dim, Real>{nb, nf, free_surface_.data(), cloud_.parent.data(), wide.data(),
+                                                          Real(*st.density_correction), pbd_rest_density<Dim, Real>(d, radius),
+                                                          state_.density_values.data()});
   }
 }
 

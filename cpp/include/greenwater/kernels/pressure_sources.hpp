@@ -67,4 +67,28 @@ struct DensityErrorSourceKernel {
   }
 };
 
+/// The position-only density correction's rows (pressure_sources.cpp): fraction (1 - rho_i /
+/// rho_rest) at the points whose neighbourhood h holds neither a free-surface point nor a wall
+/// point. Both truncate the kernel sum; the wall weight is calibrated for the first layer only,
+/// so a lattice at rest would read as off its rest density further in and be moved.
+template <int Dim, class Real>
+struct DensityCorrectionSourceKernel {
+  NeighbourView nb;
+  Index fluid_count;
+  const std::uint8_t* surface;
+  const Index* parent;
+  const Real* density;  // the Wendland sum over h, fluid points
+  Real fraction, rest_density;
+  Real* source;
+
+  GW_HOST_DEVICE void operator()(Index i) const {
+    if (surface[i]) return;
+    bool truncated = false;
+    for_each_neighbour_index(nb, i, [&](Index, Index j) {
+      truncated = truncated || j >= fluid_count || surface[j] != 0;
+    });
+    if (!truncated) source[i] = fraction * (Real(1) - density[i] / rest_density);
+  }
+};
+
 }  // namespace gw

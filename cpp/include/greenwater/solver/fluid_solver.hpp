@@ -54,6 +54,7 @@ struct StepReport {
   double time = 0, dt = 0;
   int fluid_points = 0, boundary_points = 0, free_surface_points = 0;
   int iterations = 0;
+  int density_iterations = 0;  // Krylov iterations of the position-only density correction (0: off)
   double residual = 0;
   std::string solver_status;
   bool singular = false;  // no Dirichlet point anywhere: the all-Neumann problem of §5.2
@@ -87,6 +88,8 @@ struct StepState {
   PoissonCoefficients<Dim, Real> coefficients;   // the quasi-compressible reaction term
   std::unique_ptr<PoissonOperator<Dim, Real, B>> poisson;
   std::vector<Real> rhs;
+  std::vector<Real> density_values, density_rhs;  // the position-only density correction's rows
+  std::vector<Real> density_potential;            // its phi: the points move by -grad phi
   std::vector<VecT> velocity_start, acceleration_start, position_start;  // fluid points, u_n, a_n, x_n
 };
 

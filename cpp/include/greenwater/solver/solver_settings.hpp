@@ -99,14 +99,26 @@ struct SolverSettings {
   // c_S = 0; 6 sqrt(g H): 0.028), and the Lobovsky impact noise stays below the incompressible rows'
   // (docs/decisions/025-sound-speed-mach-0.1.md, 012-quasi-compressible-pressure-rows.md).
   std::optional<double> sound_speed;
-  // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.01 with a free
-  // surface, 0.05 for a confined flow. The source leaves behind a velocity of ~kappa e / dt per
-  // step, so its effect grows as the step shrinks: at 20 000 points the dam-break front ran
-  // 0.056 / 0.042 / 0.025 a off the converged one with kappa 0.02 / 0.015 / 0.01
-  // (docs/decisions/025-sound-speed-mach-0.1.md; 001-pbd-velocity-density-source-and-step.md:
-  // without it the PBD leaves a falling column compressed by 4-5 %; 0.05 stirs the 3D still-water
+  // kappa of the density-error source (pressure_sources.cpp); 0: off. Unset: 0.05 for a confined
+  // flow, 0 with a free surface (0.01 there if density_correction is 0). The source leaves behind
+  // a velocity of ~kappa e / dt per step, so its effect grows as the step shrinks: at 20 000
+  // points the dam-break front ran 0.056 / 0.042 / 0.025 a off the converged one with kappa
+  // 0.02 / 0.015 / 0.01 (docs/decisions/025-sound-speed-mach-0.1.md; 001-pbd-velocity-density-source-and-step.md:
+  // without a density correction the PBD leaves a falling column compressed by 4-5 %; 0.05 stirs the 3D still-water
   // tank; the confined cavity collapses without it and is closest to Ghia's profiles at 0.05).
   std::optional<double> density_source;
+  // Fraction of the density error taken out per step by a position-only correction: the
+  // displacement -grad phi with (lap - 1/(c_S dt)^2) phi = density_correction (1 - rho_i/rho_rest)
+  // on the pressure equation's operator, homogeneous conditions (phi = 0 at the free surface, no
+  // flux through walls), so div(dx) = -density_correction e; rho_i the Wendland sum over h, rows
+  // only where no wall or free-surface point is within h (pressure_sources.cpp, advection.cpp).
+  // Unlike the density source it moves points and leaves the velocity alone. Unset: 1 with a free
+  // surface, 0 for a confined flow. Measured on the 2D dam break against the converged front
+  // (docs/decisions/026-position-only-density-correction.md): with 1 (and no density source)
+  // 0.049 / 0.0135 / 0.0101 a at 1 250 / 5 000 / 20 000 points, against 0.048 / 0.019 / 0.022
+  // with the density source 0.01.
+  std::optional<double> density_correction;
+  double density_correction_tolerance = 1e-2;  // relative residual of its Krylov solve
   double wall_damping_layers = 1.0;  // no (3.65) source within this many Delta of a wall (pressure_sources.cpp)
 
   // ---- free surface (§3.5) ----
