@@ -22,15 +22,21 @@ void FluidSolver<Dim, Real, B>::advect(Real dt) {
                                           state_.acceleration_start.data(), cloud_.position.data()});
   // The position-only density correction (SolverSettings::density_correction): x -= grad phi on
   // this step's stencils, so div(dx) = -density_correction e; the velocity is left alone. Points
-  // whose gradient stencil is degenerate (isolated, ill-conditioned) are not moved.
+  // whose gradient stencil is degenerate (isolated, ill-conditioned) are not moved, and no point
+  // moves more than Delta / 4 in one step (the PBD's bound per iteration): phi is solved loosely,
+  // and a compression at an impact must be taken out over a few steps, not thrown across a wall.
   if (!state_.density_potential.empty()) {
+    const Real cap = Real(0.25) * delta_;
     BackendOperators<B, Dim, Real>& ops = *state_.operators;
     const Index n = cloud_.size();
     std::vector<VecT> g(static_cast<std::size_t>(n));
     ops.launch_gradient(state_.weighting.gradient, StridedSpan<const Real>{state_.density_potential.data(), n, 1}, g.data());
     const ConstStencilView<Dim, Real> stencil = ops.stencil_view(state_.weighting.gradient);
     for (Index i = 0; i < nf; ++i)
-      if ((stencil.quality[i] & (stencil_isolated | stencil_ill_conditioned)) == 0) cloud_.position[i] -= g[i];
+      if ((stencil.quality[i] & (stencil_isolated | stencil_ill_conditioned)) == 0) {
+        const Real m = g[i].norm();
+        cloud_.position[i] -= m > cap ? g[i] * (cap / m) : g[i];
+      }
   }
 }
 
