@@ -51,10 +51,10 @@ void FluidSolver<Dim, Real, B>::pressure_sources(Real dt) {
     const Real kappa = Real(*st.density_source) * rho / (dt * dt);
     parallel_for(B{}, nf,
                  DensityErrorSourceKernel<Dim, Real>{nb, nf, free_surface_.data(), cloud_.parent.data(), density_.data(),
-                                                     static_cast<Index>(density_.size()), kappa, rest_density_,
+                                                     static_cast<Index>(density_.size()), kappa, rest_density_, false,
                                                      state_.values.data()});
   }
-  // The position-only correction's rows (DensityCorrectionSourceKernel), solved after the
+  // The position-only correction's rows (DensityErrorSourceKernel skipping wall neighbourhoods), solved after the
   // pressure (solve_pressure) and applied by advect(). rho_i is the Wendland sum over the
   // operators' neighbourhood h, not the PBD's h_P = 1.6 Delta: so narrow a sum reads a disordered
   // cloud as compressed, and a correction that removes that bias each step pushes the dam-break
@@ -67,9 +67,9 @@ void FluidSolver<Dim, Real, B>::pressure_sources(Real dt) {
                  PbdDensityKernel<Dim, Real>{PbdCloud<Dim, Real>{cloud_.position.data(), nb, nf, radius, Real(0)}, wide.data()});
     state_.density_values.assign(static_cast<std::size_t>(n), Real(0));
     parallel_for(B{}, nf,
-                 DensityCorrectionSourceKernel<Dim, Real>{nb, nf, free_surface_.data(), cloud_.parent.data(), wide.data(),
-                                                          Real(*st.density_correction), pbd_rest_density<Dim, Real>(d, radius),
-                                                          state_.density_values.data()});
+                 DensityErrorSourceKernel<Dim, Real>{nb, nf, free_surface_.data(), cloud_.parent.data(), wide.data(), nf,
+                                                     Real(*st.density_correction), pbd_rest_density<Dim, Real>(d, radius), true,
+                                                     state_.density_values.data()});
   }
 }
 

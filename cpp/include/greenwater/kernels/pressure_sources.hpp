@@ -47,47 +47,31 @@ struct DampingSourceKernel {
   }
 };
 
-/// The density-error source: lap p_i += kappa (1 - rho_i / rho_rest), kappa = rho kappa_S / dt^2,
-/// with the PBD density of the last step, at points with no free surface in their stencil.
+/// kappa (1 - rho_i / rho_rest) added to source_i at the points with no free surface in their
+/// stencil: the density-error source (kappa = rho kappa_S / dt^2, rho_i the PBD density of the
+/// last step) and the position-only density correction's rows (kappa its fraction, rho_i the
+/// Wendland sum over h, pressure_sources.cpp). The correction also skips points with a wall point
+/// in their stencil (`skip_walls`): walls truncate the sum too, and the wall weight is calibrated
+/// for the first layer only, so a lattice at rest would read as off its rest density further in.
 template <int Dim, class Real>
 struct DensityErrorSourceKernel {
   NeighbourView nb;
   Index fluid_count;
   const std::uint8_t* surface;
   const Index* parent;
-  const Real* pbd_density;
-  Index density_count;  // points with a density from the last step
+  const Real* density;
+  Index density_count;  // points with a density
   Real kappa, rest_density;
+  bool skip_walls;
   Real* source;
 
   GW_HOST_DEVICE void operator()(Index i) const {
     if (surface[i] || i >= density_count) return;
-    if (!free_surface_in_stencil(nb, i, fluid_count, surface, parent))
-      source[i] += kappa * (Real(1) - pbd_density[i] / rest_density);
-  }
-};
-
-/// The position-only density correction's rows (pressure_sources.cpp): fraction (1 - rho_i /
-/// rho_rest) at the points whose neighbourhood h holds neither a free-surface point nor a wall
-/// point. Both truncate the kernel sum; the wall weight is calibrated for the first layer only,
-/// so a lattice at rest would read as off its rest density further in and be moved.
-template <int Dim, class Real>
-struct DensityCorrectionSourceKernel {
-  NeighbourView nb;
-  Index fluid_count;
-  const std::uint8_t* surface;
-  const Index* parent;
-  const Real* density;  // the Wendland sum over h, fluid points
-  Real fraction, rest_density;
-  Real* source;
-
-  GW_HOST_DEVICE void operator()(Index i) const {
-    if (surface[i]) return;
     bool truncated = false;
     for_each_neighbour_index(nb, i, [&](Index, Index j) {
-      truncated = truncated || j >= fluid_count || surface[j] != 0;
+      truncated = truncated || (skip_walls && j >= fluid_count) || surface[j < fluid_count ? j : parent[j]] != 0;
     });
-    if (!truncated) source[i] = fraction * (Real(1) - density[i] / rest_density);
+    if (!truncated) source[i] += kappa * (Real(1) - density[i] / rest_density);
   }
 };
 
