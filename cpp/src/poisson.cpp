@@ -454,58 +454,63 @@ typename PoissonOperator<Dim, Real, B>::Row PoissonOperator<Dim, Real, B>::inter
 
 template <int Dim, class Real, class B>
 CsrMatrix<Real, B> PoissonOperator<Dim, Real, B>::assemble() const {
-  // rows in parallel (each independent), then concatenated in order: deterministic
-  std::vector<std::vector<std::pair<Index, double>>> rows(static_cast<std::size_t>(n_));
-  auto* rp = rows.data();
+  // Interior rows with stored coefficients are written straight into the CSR arrays: their
+  // neighbours in list order (each once, the point itself left out), then the diagonal. The
+  // other rows (boundary rows, every row of a variant without stored coefficients) are gathered
+  // from row(i) with duplicate columns merged (the linear-extrapolation row lists the parent
+  // twice) and sorted. Rows in parallel, each independent: deterministic.
   const NeighbourLists& nbl = ops_.neighbours();
   const bool stored = !coefficients_.empty();
-  parallel_for(backend::OpenMP{}, n_, [this, rp, &nbl, stored](Index i) {
-    if (stored && bc_.kind[i] == BoundaryCondition::interior) {  // the stored coefficients, no weights
-      std::vector<std::pair<Index, double>> e;
-      e.reserve(static_cast<std::size_t>(nbl.offsets[i + 1] - nbl.offsets[i]) + 1);
-      double diag = double(shift_[i]);
-      for (Index k = nbl.offsets[i]; k < nbl.offsets[i + 1]; ++k) {
-        const double c = double(coefficients_[k]);
-        diag -= c;
-        if (nbl.indices[k] == i) diag += c;
-        else e.emplace_back(nbl.indices[k], c);
-      }
-      e.emplace_back(i, diag);
-      std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      std::vector<std::pair<Index, double>>& out = rp[i];
-      for (const auto& v : e) {
-        if (!out.empty() && out.back().first == v.first) out.back().second += v.second;
-        else out.push_back(v);
-      }
+  const auto direct = [this, stored](Index i) { return stored && bc_.kind[i] == BoundaryCondition::interior; };
+  std::vector<std::vector<std::pair<Index, double>>> other(static_cast<std::size_t>(n_));
+  CsrMatrix<Real, B> m;
+  m.rows = n_;
+  m.offsets.assign(static_cast<std::size_t>(n_) + 1, 0);
+  Index* off = m.offsets.data();
+  parallel_for(backend::OpenMP{}, n_, [&](Index i) {
+    if (direct(i)) {
+      Index c = 1;
+      for (Index k = nbl.offsets[i]; k < nbl.offsets[i + 1]; ++k) c += nbl.indices[k] != i;
+      off[i + 1] = c;
       return;
     }
-    Row r = row(i);
-    // merge duplicate columns (the linear-extrapolation row lists the parent twice)
+    const Row r = row(i);
     std::vector<std::pair<Index, double>> e;
     e.reserve(r.cols.size());
     for (std::size_t k = 0; k < r.cols.size(); ++k) e.emplace_back(r.cols[k], r.vals[k]);
     std::sort(e.begin(), e.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<std::pair<Index, double>>& out = rp[i];
+    std::vector<std::pair<Index, double>>& out = other[static_cast<std::size_t>(i)];
     for (const auto& v : e) {
       if (!out.empty() && out.back().first == v.first) out.back().second += v.second;
       else out.push_back(v);
     }
+    off[i + 1] = static_cast<Index>(out.size());
   });
-  CsrMatrix<Real, B> m;
-  m.rows = n_;
-  m.offsets.assign(static_cast<std::size_t>(n_) + 1, 0);
-  for (Index i = 0; i < n_; ++i) m.offsets[i + 1] = m.offsets[i] + static_cast<Index>(rows[i].size());
-  m.columns.resize(static_cast<std::size_t>(m.offsets[n_]));
-  m.values.resize(static_cast<std::size_t>(m.offsets[n_]));
+  for (Index i = 0; i < n_; ++i) off[i + 1] += off[i];
+  m.columns.resize(static_cast<std::size_t>(off[n_]));
+  m.values.resize(static_cast<std::size_t>(off[n_]));
   Index* col = m.columns.data();
   Real* val = m.values.data();
-  const Index* off = m.offsets.data();
-  parallel_for(backend::OpenMP{}, n_, [=](Index i) {
+  parallel_for(backend::OpenMP{}, n_, [&](Index i) {
     Index k = off[i];
-    for (const auto& v : rp[i]) {
-      col[k] = v.first;
-      val[k++] = Real(v.second);
+    if (!direct(i)) {
+      for (const auto& v : other[static_cast<std::size_t>(i)]) {
+        col[k] = v.first;
+        val[k++] = Real(v.second);
+      }
+      return;
     }
+    double diag = double(shift_[i]);
+    for (Index e = nbl.offsets[i]; e < nbl.offsets[i + 1]; ++e) {
+      const Index j = nbl.indices[e];
+      if (j == i) continue;
+      const Real c = coefficients_[e];
+      diag -= double(c);
+      col[k] = j;
+      val[k++] = c;
+    }
+    col[k] = i;
+    val[k] = Real(diag);
   });
   return m;
 }

@@ -103,11 +103,20 @@ TEST(FreeBody, ATorqueFreeSpinAboutAPrincipalAxisStaysThere) {
   // turned by 2 rad about z; the rotation stays orthonormal
   EXPECT_NEAR(std::atan2(m.pose.rotation(1, 0), m.pose.rotation(0, 0)), 2.0, 1e-9);
   EXPECT_NEAR((m.pose.rotation.transpose() * m.pose.rotation - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
-  // (2.53) with a moment about an axis that is not principal in the world: I_w alpha = Q
+  // (2.53) with a moment about an axis that is not principal in the world: dL/dt = Q exactly for
+  // L = R I R^T omega (the stepped quantity), and I alpha = Q up to the step's turn, O(dt)
   BodyMotion<3, double> r;
   const V3 q(0.3, -0.2, 0.1);
   r = advance_free_body<3>(p, r, V3::Zero(), q, V3::Zero(), 0.0, 1e-3);
-  EXPECT_NEAR((p.inertia * r.angular_acceleration - q).norm(), 0.0, 1e-12);
+  const Eigen::Matrix3d& R1 = r.pose.rotation;
+  EXPECT_NEAR((R1 * p.inertia * R1.transpose() * r.angular_velocity - 1e-3 * q).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((p.inertia * r.angular_acceleration - q).norm(), 0.0, 1e-6 * q.norm());
+  // a spin about no principal axis, without a moment, keeps L exactly over many steps
+  BodyMotion<3, double> s;
+  s.angular_velocity = V3(2.0, 0.3, 1.0);
+  const V3 l0 = p.inertia * s.angular_velocity;
+  for (int n = 0; n < 2000; ++n) s = advance_free_body<3>(p, s, V3::Zero(), V3::Zero(), V3::Zero(), 0.0, 1e-3);
+  EXPECT_NEAR((s.pose.rotation * p.inertia * s.pose.rotation.transpose() * s.angular_velocity - l0).norm(), 0.0, 1e-12);
 }
 
 TEST(FreeBody, ContactStopsThePointThatHitsTheWall) {

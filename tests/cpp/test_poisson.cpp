@@ -4,6 +4,7 @@
 // extrapolation); error decreasing under refinement on scattered clouds; singular systems found.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -87,6 +88,11 @@ TEST(Poisson, MatrixFreeAndStoredRowsEqualAssembledRows) {
     const PoissonOperator<2, double> a(*ops, p.bc, coef, opt);
     ASSERT_EQ(a.matrix_free(), storage == PoissonStorage::matrix_free);
     const CsrMatrix<double> m = a.assemble();
+    for (Index i = 0; i < m.rows; ++i) {  // each column once per row (duplicates merged)
+      std::vector<Index> cols(m.columns.begin() + m.offsets[i], m.columns.begin() + m.offsets[i + 1]);
+      std::sort(cols.begin(), cols.end());
+      ASSERT_TRUE(std::adjacent_find(cols.begin(), cols.end()) == cols.end()) << i;
+    }
     std::vector<double> u(p.x.size()), y1(p.x.size()), y2(p.x.size());
     for (std::size_t i = 0; i < u.size(); ++i) u[i] = std::cos(3.0 * p.x[i][0]) + p.x[i][1];
     a.apply(u.data(), y1.data());

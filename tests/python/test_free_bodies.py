@@ -92,6 +92,43 @@ def test_a_body_above_the_water_falls_freely():
     assert box.force == pytest.approx([0.0, 0.0])
 
 
+def test_a_3d_body_spinning_in_air_keeps_its_angular_momentum():
+    """Euler's law (2.53) without a moment: the angular momentum R I R^T omega of a box spinning
+    about no principal axis stays where it was (stepped exactly, free_body.hpp), its energy within
+    2 % over a dozen large steps, and it falls at g."""
+    raw = {"name": "spin", "dimensions": 3, "end_time": 0.25,
+           "fluid": {"density": 1000, "viscosity": 1e-6, "flood_points": [[0.1, 0.1, 0.05]]},
+           "resolution": {"spacing": 0.05},
+           "patches": {
+               "tank": {"type": "solid", "geometry": "box", "min": [0, 0, 0], "max": [1.0, 1.0, 1.5]},
+               "water": {"type": "free_surface", "geometry": "quad",
+                         "points": [[-0.01, -0.01, 0.1], [1.01, -0.01, 0.1], [1.01, 1.01, 0.1], [-0.01, 1.01, 0.1]]},
+               "box": {"type": "solid", "geometry": "box", "min": [0.3, 0.4, 0.9], "max": [0.7, 0.6, 1.0],
+                       "density": 500, "initial_angular_velocity": [2.0, 0.3, 1.0]}}}
+    sim = gw.Simulation(raw)
+    box = sim.bodies["box"]
+    inertia = np.asarray(box.free["inertia"])
+
+    def momentum_and_energy():
+        s = box.state
+        r = np.asarray(s["rotation"])
+        w = np.asarray(s["angular_velocity"])
+        i_world = r @ inertia @ r.T
+        return i_world @ w, 0.5 * w @ i_world @ w
+
+    l0, e0 = momentum_and_energy()
+    while sim.time < 0.25 - 1e-12:
+        sim.step()
+    l1, e1 = momentum_and_energy()
+    assert sim.steps >= 5
+    assert np.linalg.norm(l1 - l0) < 1e-9 * np.linalg.norm(l0)
+    assert abs(e1 / e0 - 1) < 0.02
+    assert np.allclose(box.force, 0.0)
+    assert box.velocity[2] == pytest.approx(-9.81 * (sim.time - sim.log["dt"][0]), rel=1e-9)
+    # it turned: the quaternion is no longer the identity
+    assert abs(box.orientation[0]) < 0.99
+
+
 def test_a_heavy_box_comes_to_rest_on_the_floor():
     raw = tank(density=3000, min=[0.84, 0.10], max=[1.0, 0.2])
     raw["patches"]["water"]["points"] = [[-0.01, 0.15], [0.6, 0.15], [0.6, -0.01]]  # water on the left only

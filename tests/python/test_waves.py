@@ -240,9 +240,15 @@ def test_numerical_wave_tank_makes_the_target_wave():
     p = sim.probes
     t = np.asarray(p["time"])
     xs = [w[0] for w in c["wave_probes"]]
-    for name, x in zip(sim.wave_probe_names, xs):
-        if 2.0 <= x <= 4.0:  # the ramped train (full stroke from 3.2 s) passes x = 4 m by ~6 s (c_g = 1.44 m/s)
-            h = harmonic_height(t, np.asarray(p[name]), wm["period"], 8.0 - wm["period"], 8.0)
-            assert h == pytest.approx(wm["height"], rel=0.15), x
+    # the ramped train (full stroke from 3.2 s) passes x = 4 m by ~6 s (c_g = 1.44 m/s). At 40 mm
+    # (5.5 spacings per wave height) one probe's height moves by up to 0.1 H between builds that
+    # differ only in the order of floating-point sums, so the mean over 2-4 m carries the check
+    # and each probe only a loose bound
+    heights = {x: harmonic_height(t, np.asarray(p[name]), wm["period"], 8.0 - wm["period"], 8.0)
+               for name, x in zip(sim.wave_probe_names, xs) if 2.0 <= x <= 4.0}
+    assert len(heights) >= 4
+    assert np.mean(list(heights.values())) == pytest.approx(wm["height"], rel=0.12), heights
+    for x, h in heights.items():
+        assert h == pytest.approx(wm["height"], rel=0.3), x
     assert sim._solver.total_removed == 0
     assert abs(sim.fluid_volume() / sim.initial_volume - 1) < 0.01

@@ -243,26 +243,48 @@ class AmgPreconditioner {
     Level& f = levels_.back();
     const Matrix& a = f.a;
     const Index n = a.rows;
-    std::vector<double> diag(static_cast<std::size_t>(n), 0.0);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = a.offsets[i]; k < a.offsets[i + 1]; ++k)
-        if (a.columns[k] == i) diag[i] += double(a.values[k]);
-    // rows with no off-diagonal (Dirichlet) join no aggregate: the smoother alone solves them
+    // per row: the diagonal; isolated (no off-diagonal: a Dirichlet row joins no aggregate, the
+    // smoother alone solves it); the largest off-diagonal |a_ik| for the strength test
+    // |a_ij| >= theta max_k |a_ik| (relative to the row, not to the diagonal: a 3D stencil of ~60
+    // neighbours has every |a_ij| below 0.02 |a_ii|)
+    std::vector<double> diag(static_cast<std::size_t>(n), 0.0), row_max(static_cast<std::size_t>(n), 0.0);
     std::vector<std::uint8_t> isolated(static_cast<std::size_t>(n), 1);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = a.offsets[i]; k < a.offsets[i + 1]; ++k)
-        if (a.columns[k] != i && a.values[k] != Real(0)) isolated[i] = 0;
-    // strong: |a_ij| >= theta max_k |a_ik| over the row's off-diagonals (relative to the row, not
-    // to the diagonal: a 3D stencil of ~60 neighbours has every |a_ij| below 0.02 |a_ii|)
-    std::vector<double> row_max(static_cast<std::size_t>(n), 0.0);
-    for (Index i = 0; i < n; ++i)
-      for (Index k = a.offsets[i]; k < a.offsets[i + 1]; ++k)
-        if (a.columns[k] != i) row_max[i] = std::max(row_max[i], std::abs(double(a.values[k])));
-    auto strong = [&](Index i, Index k) {
-      const Index j = a.columns[k];
-      if (j == i || isolated[j]) return false;
-      return std::abs(double(a.values[k])) >= options_.strength * row_max[i];
-    };
+    {
+      double* dg = diag.data();
+      double* rm = row_max.data();
+      std::uint8_t* iso = isolated.data();
+      const Index* ao = a.offsets.data();
+      const Index* ac = a.columns.data();
+      const Real* av = a.values.data();
+      parallel_for(backend::OpenMP{}, n, [=](Index i) {
+        for (Index k = ao[i]; k < ao[i + 1]; ++k) {
+          if (ac[k] == i) {
+            dg[i] += double(av[k]);
+          } else {
+            rm[i] = std::max(rm[i], std::abs(double(av[k])));
+            if (av[k] != Real(0)) iso[i] = 0;
+          }
+        }
+      });
+    }
+    // the strength of every entry, once (the greedy passes below read it several times)
+    std::vector<std::uint8_t> is_strong(a.values.size(), 0);
+    {
+      std::uint8_t* st = is_strong.data();
+      const std::uint8_t* iso = isolated.data();
+      const double* rm = row_max.data();
+      const Index* ao = a.offsets.data();
+      const Index* ac = a.columns.data();
+      const Real* av = a.values.data();
+      const double theta = options_.strength;
+      parallel_for(backend::OpenMP{}, n, [=](Index i) {
+        for (Index k = ao[i]; k < ao[i + 1]; ++k) {
+          const Index j = ac[k];
+          st[k] = j != i && !iso[j] && std::abs(double(av[k])) >= theta * rm[i];
+        }
+      });
+    }
+    auto strong = [&](Index, Index k) { return is_strong[static_cast<std::size_t>(k)] != 0; };
     // greedy aggregation
     std::vector<Index> agg(static_cast<std::size_t>(n), -1);
     Index count = 0;
@@ -297,9 +319,6 @@ class AmgPreconditioner {
       ++count;
     }
     if (count >= n || count == 0 || double(count) > 0.8 * double(n)) return false;
-    // smoothed prolongator P = (I - w D^-1 A) P0, w = 4 / (3 rho(D^-1 A))
-    const double rho = spectral_radius(a, diag);
-    const Real w = Real(4.0 / (3.0 * std::max(rho, 1e-12)));
     Matrix p0;
     p0.rows = n;
     p0.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
@@ -321,6 +340,9 @@ class AmgPreconditioner {
       levels_.back().a = std::move(coarse0);
       return true;
     }
+    // smoothed prolongator P = (I - w D^-1 A) P0, w = 4 / (3 rho(D^-1 A))
+    const double rho = spectral_radius(a, diag);
+    const Real w = Real(4.0 / (3.0 * std::max(rho, 1e-12)));
     Matrix s = a;  // S = I - w D^-1 A
     for (Index i = 0; i < n; ++i) {
       const Real di = diag[i] != 0 ? Real(w / diag[i]) : Real(0);

@@ -13,6 +13,9 @@
 // bound for bodies that are not flat): rho pi L^2 / 8 in 2D (L the wetted length), and
 // 0.24 rho A^(3/2) in 3D (a disc of area A on one side, (4/3) rho (A/pi)^(3/2)); the rotation
 // gets the added inertia (m* / m) I. docs/decisions/019-free-body-coupling.md measures it.
+// Rotation in 3D with every axis free: the angular momentum L = R I R^T omega is stepped
+// (L_{n+1} = L_n + dt Q), so that a body spinning in air keeps L exactly; R_{n+1} turns by the
+// omega of L_{n+1} at R_n, as x_{n+1} moves by v_{n+1}.
 //
 // Constraints: a degree of freedom that is not free keeps its initial velocity (zero unless
 // given) and gets no acceleration; rotations are about the world's axes (2D: one, about z).
@@ -91,17 +94,36 @@ BodyMotion<Dim, double> advance_free_body(const FreeBodyProperties<Dim>& p, cons
     const double th = std::atan2(now.pose.rotation(1, 0), now.pose.rotation(0, 0)) + dt * next.angular_velocity;
     next.pose.rotation << std::cos(th), -std::sin(th), std::sin(th), std::cos(th);
   } else {
-    // (2.53) in the world frame: I_w = R I R^T, I_w alpha = Q - omega x I_w omega
+    // (2.53) in the world frame: I_w = R I R^T, I_w alpha = Q - omega x I_w omega, i.e.
+    // dL/dt = Q for the angular momentum L = I_w omega
     const Eigen::Matrix3d R = now.pose.rotation;
     const Eigen::Matrix3d Iw = R * p.inertia * R.transpose();
     const Vec<3, double> w = now.angular_velocity;
-    Vec<3, double> alpha = ((1 + k_added) * Iw).ldlt().solve(Vec<3, double>(moment - w.cross(Iw * w) +
-                                                                          k_added * Iw * now.angular_acceleration));
-    for (int k = 0; k < 3; ++k)
-      if (!p.rotation_free[static_cast<std::size_t>(k)]) alpha[k] = 0;
-    next.angular_acceleration = alpha;
-    next.angular_velocity = w + dt * alpha;
-    next.pose.rotation = detail::rotation_of(next.angular_velocity, dt) * R;
+    const bool all_free = p.rotation_free[0] && p.rotation_free[1] && p.rotation_free[2];
+    if (all_free) {
+      // Every rotation free: step L itself, L_{n+1} = L_n + dt T, which keeps L exactly where
+      // there is no moment (explicit Euler on omega let |L| and the energy grow by ~1 % in a
+      // dozen steps of a spinning box in air). T = (Q + k (I_w alpha_n + omega x I_w omega)) / (1 + k)
+      // is the alpha form's dL/dt with the added inertia k I (k = m*/m), = Q once alpha settles.
+      const Vec<3, double> torque =
+          (moment + k_added * (Iw * now.angular_acceleration + w.cross(Iw * w))) / (1 + k_added);
+      const Vec<3, double> L = Iw * w + dt * torque;
+      // symplectic in the rotation as in the translation: R_{n+1} from the new L at R_n
+      const Vec<3, double> w_turn = Iw.ldlt().solve(L);
+      next.pose.rotation = detail::rotation_of(w_turn, dt) * R;
+      const Eigen::Matrix3d R1 = next.pose.rotation;
+      next.angular_velocity = (R1 * p.inertia * R1.transpose()).ldlt().solve(L);
+      next.angular_acceleration = (next.angular_velocity - w) / dt;
+    } else {
+      // constrained axes: alpha with the fixed components zeroed
+      Vec<3, double> alpha = ((1 + k_added) * Iw).ldlt().solve(Vec<3, double>(moment - w.cross(Iw * w) +
+                                                                            k_added * Iw * now.angular_acceleration));
+      for (int k = 0; k < 3; ++k)
+        if (!p.rotation_free[static_cast<std::size_t>(k)]) alpha[k] = 0;
+      next.angular_acceleration = alpha;
+      next.angular_velocity = w + dt * alpha;
+      next.pose.rotation = detail::rotation_of(next.angular_velocity, dt) * R;
+    }
   }
   next.pose.translation = next.centre - next.pose.rotation * p.centre0;
   return next;
