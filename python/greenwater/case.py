@@ -87,7 +87,8 @@ reordering.two_sided               the density constraint also corrects expansio
 reordering.density_correction      fraction of the density error taken out per step by a global,
                                    position-only correction (a solve on the pressure operator;
                                    moves points, leaves velocity alone), 0 <= x <= 1, or "auto": 1
-                                   with a free surface, 0 confined ["auto"; docs/decisions/026-position-only-density-correction.md]
+                                   with a free surface, 0 confined or with a wavemaker ["auto";
+                                   docs/decisions/026-position-only-density-correction.md, 028-density-source-with-bodies.md]
 free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
@@ -103,7 +104,8 @@ divergence_damping.wall_layers     no (3.65) source within this distance of a wa
 divergence_damping.density_source  kappa of a density-error source rho kappa (1 - rho_i/rho_rest)/dt^2
                                    away from the free surface (what the PBD leaves of a compression),
                                    >= 0, or "auto": 0 with a free surface (0.01 if
-                                   reordering.density_correction is 0), 0.05 for a confined
+                                   reordering.density_correction is 0 or a body is in the fluid:
+                                   the source gives it its load), 0.05 for a confined
                                    flow (free_surface.detect false) ["auto";
                                    docs/decisions/001-pbd-velocity-density-source-and-step.md,
                                    025-sound-speed-mach-0.1.md: the velocity it leaves behind grows

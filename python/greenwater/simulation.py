@@ -182,10 +182,13 @@ class Simulation:
         laws, self.body_speed, body_sound_speed = {}, 0.0, 0.0
         free = {}
         core_patch = dict(zip(c["patches"], patches))
+        entering = []  # the bodies the fluid is outside of
         for bname, b in c["bodies"].items():
             specs = [(c["patches"][p], d) for p in b["patches"]]
             holds = any(bool(core_patch[p].inside(points[:1])[0]) for p in b["patches"])
             factor = 20.0 if holds else 30.0
+            if not holds:
+                entering.append(bname)
             before = self.body_speed
             if b["free"] is not None:  # moved by its loads (free_body.hpp)
                 try:
@@ -215,11 +218,26 @@ class Simulation:
             except ValueError as e:
                 raise CaseError([str(e)]) from None
 
+        core_settings = dict(core_settings or {})
+        if (entering and c["free_surface"]["detect"] and c["divergence_damping"]["density_source"] == "auto"
+                and "density_source" not in core_settings):
+            # "auto" with a body the fluid is outside of: the density-error source as well as the
+            # density correction. A body driving into the fluid compresses it, and the source turns
+            # that compression into the pressure on the body; the correction alone takes it out
+            # without a force: the wedge's speed at 5 mm is 0.69 m/s RMS off the experiment without
+            # the source, 0.13 with it (docs/decisions/028-density-source-with-bodies.md)
+            core_settings["density_source"] = 0.01
+        if (any(b.get("wavemaker") for b in c["bodies"].values()) and c["reordering"]["density_correction"] == "auto"
+                and "density_correction" not in core_settings):
+            # "auto" with a wavemaker: no density correction (the source keeps the density); with
+            # it the waves of the 40 mm wave tank were 9 % (piston) and 12 % (flap) low, without it
+            # +2 % and -7.5 % (docs/decisions/028-density-source-with-bodies.md)
+            core_settings["density_correction"] = 0.0
         self._solver = build(solver_settings(c, core_settings))
-        if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in (core_settings or {})
+        if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in core_settings
                 and body_sound_speed > self._solver.settings.sound_speed):
             # "auto" with moving bodies: c_S = max(20 sqrt(g H), 20 U_tank, 30 U_body) (case.py)
-            self._solver = build(solver_settings(c, {**(core_settings or {}), "sound_speed": body_sound_speed}))
+            self._solver = build(solver_settings(c, {**core_settings, "sound_speed": body_sound_speed}))
         # moving bodies: their laws from the case (greenwater.bodies)
         solid_index = {n: i for i, (n, _) in enumerate(solids)}
         #: the case's moving bodies by name (greenwater.bodies.Body)

@@ -86,9 +86,9 @@ def test_a_body_above_the_water_falls_freely():
     assert box.free["mass"] == pytest.approx(500 * 0.32 * 0.1)
     while sim.time < 0.2 - 1e-12:
         sim.step()
-    # symplectic Euler with a constant g: v is exact; the first step holds (no load is known yet)
-    first = sim.log["dt"][0]
-    assert box.velocity[1] == pytest.approx(-9.81 * (sim.time - first), rel=1e-9)
+    # symplectic Euler with a constant g: v is exact, from the first step on (each step's own load,
+    # here none, moves the body in that step)
+    assert box.velocity[1] == pytest.approx(-9.81 * sim.time, rel=1e-9)
     assert box.force == pytest.approx([0.0, 0.0])
 
 
@@ -124,7 +124,7 @@ def test_a_3d_body_spinning_in_air_keeps_its_angular_momentum():
     assert np.linalg.norm(l1 - l0) < 1e-9 * np.linalg.norm(l0)
     assert abs(e1 / e0 - 1) < 0.02
     assert np.allclose(box.force, 0.0)
-    assert box.velocity[2] == pytest.approx(-9.81 * (sim.time - sim.log["dt"][0]), rel=1e-9)
+    assert box.velocity[2] == pytest.approx(-9.81 * sim.time, rel=1e-9)
     # it turned: the quaternion is no longer the identity
     assert abs(box.orientation[0]) < 0.99
 

@@ -7,7 +7,9 @@
 //   2. once dt is known, prescribe_wall_motion gives every moving wall point the velocity and
 //      acceleration of its body at t + dt: the Dirichlet velocity (no-slip) and the dg/dt of the
 //      Neumann pressure rows (3.75) hold at the time the new velocity is for;
-//   3. after the pressure solve, integrate_body_loads sums the load on each body;
+//   3. after the pressure solve, integrate_body_loads sums the load on each body, and
+//      correct_free_bodies moves each free body again, from t, with that load: the load of the
+//      walls at t (what symplectic Euler needs), where step 2 had the step before's;
 //   4. after advection, move_bodies places the patches and their boundary points at t + dt;
 //      the volume conservation (PBD) then sees the walls where the advected points are, and the
 //      wall constraint keeps them in front of the moved walls (boundary_points.cpp).
@@ -262,6 +264,32 @@ void FluidSolver<Dim, Real, B>::integrate_body_loads() {
   integrate_surface_loads();
 }
 
+/// A free body's motion to t + dt again, from this step's load (the walls at t), where
+/// prescribe_wall_motion took the step before's (the walls at t - dt). That prediction gave the
+/// pressure solve the walls' acceleration a*; the load it returned is F ~ F_r - m_a a* (F_r the
+/// part that depends on where the walls are, m_a the fluid's added mass), so the correction
+/// (m + m*) a = F + m g + m* a* keeps the added-mass stabilisation of free_body.hpp. A restoring
+/// load one step late is anti-damped, by a damping ratio of -omega dt / 2: the floating box's roll
+/// (omega = 6.6 rad/s, dt = 8.6 ms) grew from 0.3 to 6 degrees in 10 s
+/// (docs/decisions/019-free-body-coupling.md).
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::correct_free_bodies(Real dt) {
+  for (auto& bd : bodies_) {
+    if (!bd.free) continue;
+    const FreeBodyProperties<Dim>& fp = *bd.free;
+    const double ms = fp.added_mass >= 0 ? fp.added_mass : automatic_added_mass<Dim>(settings_.density, bd.loads.wetted_area);
+    Vec<Dim, double> g;
+    for (int a = 0; a < Dim; ++a) g[a] = settings_.gravity[a];
+    BodyMotion<Dim, double> from = bd.now;  // the state at t with the acceleration the fluid saw
+    from.acceleration = bd.next.acceleration;
+    from.angular_acceleration = bd.next.angular_acceleration;
+    const BodyLoads<Dim>& l = bd.loads;
+    bd.next = advance_free_body<Dim>(fp, from, fp.surface_loads ? l.surface_force : l.force,
+                                     fp.surface_loads ? l.surface_moment : l.moment, g, ms, double(dt));
+    contact_fixed_walls(bd);
+  }
+}
+
 /// The load of integrate_body_loads over the real geometry: each segment (triangle) of a body's
 /// patches is cut into pieces no longer than Delta/4 (triangles into sub-triangles of edges up to
 /// Delta/3); at each piece's centre the traction of the body's boundary points within Delta is
@@ -391,6 +419,7 @@ void FluidSolver<Dim, Real, B>::move_bodies() {
       std::string, std::vector<Index>, const FreeBodyProperties<D>&, const Vec<D, double>&,               \
       const Curl<D, double>&);                                                                            \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::set_body_law(Index, MotionLaw<D>);           \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::correct_free_bodies(R);                      \
   template BodyState<D> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::body_state(Index) const;             \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::place_bodies(double);                        \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::prescribe_wall_motion(R);                    \

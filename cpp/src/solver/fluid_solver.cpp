@@ -67,6 +67,7 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
   require(st.density > 0, "SolverSettings.density must be positive");
   require(st.viscosity >= 0, "SolverSettings.viscosity must not be negative");
   require(st.position_order >= 1 && st.position_order <= 3, "SolverSettings.position_order must be 1, 2 or 3");
+  require(st.cfl > 0, "SolverSettings.cfl must be positive");
   require(!st.fixed_time_step || st.time_step > 0, "SolverSettings.time_step must be positive with fixed_time_step");
   require(st.pbd_radius > 1.0, "SolverSettings.pbd_radius must exceed 1 (in units of spacing)");
   require(!st.sound_speed || (*st.sound_speed >= 0 && std::isfinite(*st.sound_speed)),
@@ -169,6 +170,7 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
   timer.lap(Phase::krylov);
   if (!bodies_.empty()) {
     integrate_body_loads();
+    correct_free_bodies(dt);
     timer.lap(Phase::bodies);
   }
   momentum(dt);  // steps 11-12

@@ -559,6 +559,29 @@ def wedge_entry(out: Path, spacings=(0.01, 0.005), until: float = 0.025, loads_c
     return records
 
 
+def floating_box_convergence(out: Path, runs: list) -> None:
+    """floating_box_convergence.png: the settled draft's error against the spacing, log-log, with
+    the first-order slope through the finest run (``validate floating_box --fine``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    dx = np.array([r["spacing_m"] for r in runs])
+    err = np.array([abs(r["draft_error"]) for r in runs])
+    fig, ax = plt.subplots(figsize=(4.8, 3.6))
+    ax.loglog(1000 * dx, 100 * err, "o-", label="|settled draft error|")
+    ax.loglog(1000 * dx, 100 * err[-1] * dx / dx[-1], "k--", lw=0.8, label="first order")
+    ax.axhline(2.0, color="r", ls=":", lw=0.8, label="goal 2 %")
+    ax.set_xlabel("spacing Δ [mm]")
+    ax.set_ylabel("draft error [%]")
+    ax.legend(fontsize=7)
+    ax.set_title("Floating box: settled draft under refinement", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "floating_box_convergence.png", dpi=130)
+    plt.close(fig)
+
+
 def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
     """A box of half the water's density released at zero draft (cases/floating_box_2d): its
     heave against time (floating_box_heave.png), the natural period from the zero crossings, the
@@ -629,8 +652,9 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
     ax.set_title("Box of half the water's density released at zero draft", fontsize=9)
     fig.tight_layout()
     fig.savefig(out / "floating_box_heave.png", dpi=130)
+    fig.savefig(out / f"floating_box_heave_{1000 * spacing:g}mm.png", dpi=130)
     plt.close(fig)
-    return _figures(f"floating box Δ={1000 * spacing:g}mm", sim, wall, natural_period_s=period,
+    return _figures(f"floating box Δ={1000 * spacing:g}mm", sim, wall, spacing_m=spacing, natural_period_s=period,
                     settled_draft_m=settled, exact_draft_m=exact, draft_error=settled / exact - 1,
                     draft_drift=(means[-1] - means[0]) / exact if len(means) > 1 else 0.0,
                     roll_max_deg=float(np.degrees(np.abs(angle).max())),
@@ -799,7 +823,8 @@ def main(argv=None) -> int:
     p.add_argument("--output", default="results/validation", help="folder for results and charts")
     p.add_argument("--fine", action="store_true",
                    help="lobovsky: the 3D case also at the thesis's spacing, 5 mm (216 000 points), all three 3D "
-                        "spacings until 0.5 s (about 50 min on 2 cores)")
+                        "spacings until 0.5 s (about 50 min on 2 cores); floating_box: 20, 10 and 5 mm for 10 s "
+                        "and the draft error against the spacing (about 12 min)")
     a = p.parse_args(argv)
     out = Path(a.output)
     out.mkdir(parents=True, exist_ok=True)
@@ -833,7 +858,14 @@ def main(argv=None) -> int:
         elif name == "wedge":
             records += wedge_entry(out, spacings=(0.02,) if a.quick else (0.01, 0.005), loads_compared=not a.quick)
         elif name == "floating_box":
-            records.append(floating_box(out, spacing=0.02, until=3.0) if a.quick else floating_box(out))
+            if a.quick:
+                records.append(floating_box(out, spacing=0.02, until=3.0))
+            elif a.fine:
+                runs = [floating_box(out, spacing=dx) for dx in (0.02, 0.01, 0.005)]
+                records += runs
+                floating_box_convergence(out, runs)
+            else:
+                records.append(floating_box(out))
         elif name == "wave_tank":
             for file in ("case.json", "case_flap.json"):
                 records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else

@@ -203,6 +203,7 @@ class FluidSolver {
   Index remove_outside();                               // cleanup.cpp, step 15
   void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
   void integrate_body_loads();                          // bodies.cpp: force and moment on each body
+  void correct_free_bodies(Real dt);                    // bodies.cpp: free bodies to t + dt with this step's load
   void integrate_surface_loads();                       // bodies.cpp: the same over the real geometry
   void move_bodies();                                   // bodies.cpp: the patches to their t + dt placement
   void place_bodies(double t);                          // bodies.cpp: every body at law(t)
