@@ -91,6 +91,17 @@ void bind_waves(py::module_& parent) {
            [](const WaveField& f, const Points& x, double t) { return scalar_over(f, x, t, &WaveField::dynamic_pressure); });
   bind_regular<waves::Airy>(m, "Airy");
   bind_regular<waves::Stokes2>(m, "Stokes2").def_property_readonly("ursell", &waves::Stokes2::ursell);
+  py::class_<waves::StreamFunctionWave, WaveField, std::shared_ptr<waves::StreamFunctionWave>>(m, "StreamFunctionWave")
+      .def(py::init([](double k, double c, double d, std::vector<double> B, std::vector<double> E, double R, double dir,
+                       double ph, double g) {
+             return std::make_shared<waves::StreamFunctionWave>(k, c, d, std::move(B), std::move(E), R, dir, ph, g);
+           }),
+           py::arg("wavenumber"), py::arg("phase_speed"), py::arg("depth"), py::arg("B"), py::arg("E"),
+           py::arg("bernoulli"), py::arg("direction"), py::arg("phase"), py::arg("gravity"))
+      .def_property_readonly("wavelength", &waves::StreamFunctionWave::wavelength)
+      .def_property_readonly("wavenumber", &waves::StreamFunctionWave::wavenumber)
+      .def_property_readonly("phase_speed", &waves::StreamFunctionWave::phase_speed)
+      .def_property_readonly("period", &waves::StreamFunctionWave::period);
   py::class_<waves::UniformCurrent, WaveField, std::shared_ptr<waves::UniformCurrent>>(m, "UniformCurrent")
       .def(py::init([](double u, double v, double w) { return std::make_shared<waves::UniformCurrent>(Vec3d(u, v, w)); }),
            py::arg("u"), py::arg("v"), py::arg("w"));

@@ -139,7 +139,8 @@ output.checkpoint_interval         simulated seconds between checkpoints (checkp
                                    results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
 waves                              the far field relaxation zones take as target (greenwater.waves):
-                                   theory "airy" | "stokes2" (height, period, depth) | "irregular" (hs,
+                                   theory "airy" | "stokes2" | "fenton" (height, period, depth; fenton:
+                                   steep waves up to breaking, order [10] Fourier terms) | "irregular" (hs,
                                    tp, depth, spectrum "jonswap" | "pierson_moskowitz" ["jonswap"], gamma
                                    [3.3], components [200], seed [1]) | "current" (velocity, a d-vector);
                                    still_water_level: the case's vertical coordinate of the still-water
@@ -263,7 +264,7 @@ CASE_DEFAULTS = {
               "added_mass": "auto", "loads": "surface"},
     "waves": {"theory": REQUIRED, "still_water_level": REQUIRED, "origin": None, "height": None, "period": None,
               "depth": None, "direction": 0.0, "phase": 0.0, "stretching": None, "hs": None, "tp": None,
-              "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None},
+              "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10},
     "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
@@ -296,6 +297,7 @@ _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", 
 _TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes", "waves", "relaxation_zones")
 #: waves.theory -> the fields it needs
 WAVE_THEORIES = {"airy": ("height", "period", "depth"), "stokes2": ("height", "period", "depth"),
+                 "fenton": ("height", "period", "depth"),
                  "irregular": ("hs", "tp", "depth"), "current": ("velocity",)}
 #: relaxation_zones.NAME.outer -> (axis, side)
 OUTER_FACES = {"-x": (0, -1), "+x": (0, 1), "-y": (1, -1), "+y": (1, 1), "-z": (2, -1), "+z": (2, 1)}
@@ -631,12 +633,18 @@ class _Validator:
             "components": lambda p, x: self.number(p, x, ge=1, le=100000, integer=True),
             "seed": lambda p, x: self.number(p, x, ge=0, integer=True),
             "velocity": self.vector,
+            "order": lambda p, x: self.number(p, x, ge=2, le=50, integer=True),
         })
         theory = out.get("theory")
         if theory in WAVE_THEORIES:
             for key in WAVE_THEORIES[theory]:
                 if key not in given:
                     self.error(f"waves.{key}", f"required for theory \"{theory}\"; add it")
+        if theory == "fenton" and "stretching" in given:
+            self.error("waves.stretching", "not used by theory \"fenton\" (its series holds up to the surface); remove it")
+        if theory != "fenton" and "order" in given:
+            self.error("waves.order", f"only used by theory \"fenton\" (the number of Fourier terms), not \"{theory}\"; "
+                                      "remove it")
         if out.get("origin") is None:
             out["origin"] = [0.0] * (self.d - 1)
         return out

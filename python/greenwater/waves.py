@@ -15,7 +15,8 @@ one up from the still-water level; the floor is at -depth. A regular wave travel
 ``direction`` (radians from +x, in the horizontal plane) with phase k x - omega t + phase, so
 eta = H/2 cos(phase) at x = 0, t = 0 when ``phase`` is 0 (a crest). SI units throughout.
 
-Theories: :class:`Airy` (linear, (2.43)-(2.47)), :class:`Stokes2` (second order), :class:`Irregular`
+Theories: :class:`Airy` (linear, (2.43)-(2.47)), :class:`Stokes2` (second order), :class:`Fenton`
+(steep regular waves up to breaking: the stream function's Fourier approximation), :class:`Irregular`
 (a linear sea from a JONSWAP or Pierson-Moskowitz spectrum, random phases from a seed, or from given
 components) and :class:`Current` (uniform). Above the still-water level linear kinematics are
 stretched by Wheeler's (2.48) unless ``stretching="none"``.
@@ -30,7 +31,7 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Airy", "Stokes2", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
+__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
 
 _w = _core.waves
 STANDARD_GRAVITY = 9.80665
@@ -191,6 +192,84 @@ class Stokes2(_Regular):
         return self._field.ursell
 
 
+class Fenton(WaveField):
+    """A steady regular wave of any steepness up to breaking: Fenton's Fourier approximation of the
+    stream function (Rienecker & Fenton 1981; Fenton 1988) with ``order`` terms, solved by
+    raschii (its collocation equations, Newton's method with steps in height), zero mean Eulerian
+    current. ``depth`` is the mean depth, so the still-water level is the mean level. The wavelength
+    and phase speed are the nonlinear ones (longer and faster than Airy's for a steep wave). Above
+    the surface the kinematics are the surface's."""
+
+    def __init__(self, height: float, period: float, depth: float, direction: float = 0.0, phase: float = 0.0,
+                 order: int = 10, gravity: float = STANDARD_GRAVITY):
+        self.height = _positive("Fenton: height", height, "m")
+        self.period = _positive("Fenton: period", period, "s")
+        self.depth = _positive("Fenton: depth", depth, "m")
+        self.direction = _finite("Fenton: direction", direction)
+        self.phase = _finite("Fenton: phase", phase)
+        self.gravity = _positive("Fenton: gravity", gravity, "m/s^2")
+        if not isinstance(order, (int, np.integer)) or isinstance(order, bool) or not 2 <= order <= 50:
+            raise ValueError(f"Fenton: order must be an integer from 2 to 50 (the number of Fourier terms), got {order!r}")
+        self.order = int(order)
+        import warnings
+
+        import raschii
+
+        model, _ = raschii.get_wave_model("Fenton")
+        k_airy = wavenumber(2 * math.pi / self.period, self.depth, self.gravity)
+        limit = 0.142 * math.tanh(k_airy * self.depth) * 2 * math.pi / k_airy  # Miche, with Airy's wavelength
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                w = model(height=self.height, depth=self.depth, period=self.period, N=self.order, g=self.gravity)
+        except Exception as e:  # raschii raises its own errors when Newton's method fails
+            raise ValueError(f"Fenton: no steady wave of height {self.height:g} m and period {self.period:g} s in "
+                             f"{self.depth:g} m of water ({e}); the breaking limit is near H = {limit:.3g} m "
+                             f"(Miche): lower the height or raise the order") from None
+        # the elevation's cosine series from the solution at its collocation points (crest to trough)
+        x = np.asarray(w.data["x"], float)
+        eta = np.asarray(w.data["eta"], float) - self.depth
+        j = np.arange(len(x))
+        E = np.linalg.solve(np.cos(np.outer(x, j) * w.k), eta)
+        self._raschii = w
+        self._field = _w.StreamFunctionWave(float(w.k), float(w.c), self.depth, [float(b) for b in w.data["B"][1:]],
+                                            E.tolist(), float(w.data["R"]), self.direction, self.phase, self.gravity)
+
+    @property
+    def wavelength(self) -> float:
+        """m, the nonlinear solution's."""
+        return self._field.wavelength
+
+    @property
+    def wavenumber(self) -> float:
+        return self._field.wavenumber
+
+    @property
+    def phase_speed(self) -> float:
+        """lambda / T (m/s), the nonlinear solution's."""
+        return self._field.phase_speed
+
+    @property
+    def mass_flux(self) -> float:
+        """The mean mass transport per unit width and density (m^2/s) under the wave, c d - Q (Q the
+        volume flux in the wave's frame): what a closed tank returns as a current."""
+        return float(self._field.phase_speed * self.depth - self._raschii.data["Q"])
+
+    @property
+    def phase_speed_zero_mass_flux(self) -> float:
+        """The phase speed where the mean mass transport is zero (a closed wave tank): c - mass_flux / d."""
+        return self.phase_speed - self.mass_flux / self.depth
+
+    @property
+    def steepness(self) -> float:
+        """H / lambda."""
+        return self.height / self.wavelength
+
+    def __repr__(self) -> str:
+        return (f"Fenton(height={self.height:g}, period={self.period:g}, depth={self.depth:g}, order={self.order}, "
+                f"wavelength={self.wavelength:.4g})")
+
+
 class Current(WaveField):
     """A uniform current: no elevation, the same velocity everywhere."""
 
@@ -276,6 +355,10 @@ def from_case(spec: dict, gravity: float = STANDARD_GRAVITY) -> WaveField:
     if theory == "irregular":
         return Irregular(hs=spec["hs"], tp=spec["tp"], spectrum=spec["spectrum"], gamma=spec["gamma"],
                          components=spec["components"], seed=spec["seed"], **common)
+    if theory == "fenton":
+        common.pop("stretching", None)
+        return Fenton(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]),
+                      order=spec["order"], **common)
     cls = {"airy": Airy, "stokes2": Stokes2}[theory]
     return cls(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]), **common)
 

@@ -205,4 +205,28 @@ TEST(Waves, RejectsBadInput) {
   EXPECT_THROW(spectral_density(Spectrum::jonswap, 1.0, 0.1, 1.0, 0.5), std::invalid_argument);
 }
 
+TEST(Waves, StreamFunctionWaveOfOneTermIsAiry) {
+  // B_1 = a c / tanh(kd), E = (0, a): the stream function's series is Airy's kinematics (without
+  // stretching) below the trough; the pressure is Bernoulli's, Airy's to first order in a
+  const double T = 1.6, d = 1.5;
+  for (const double H : {0.2, 2e-4}) {
+    const Airy airy(H, T, d, 0.3, 0.4, Stretching::none);
+    const double k = airy.wavenumber(), c = airy.phase_speed(), a = H / 2;
+    const StreamFunctionWave sf(k, c, d, {a * c / std::tanh(k * d)}, {0.0, a}, g * d + 0.5 * c * c, 0.3, 0.4);
+    EXPECT_NEAR(sf.wavelength(), airy.wavelength(), 1e-12);
+    for (const Vec3d& x : {Vec3d(0.3, 0.1, -0.2), Vec3d(-1.1, 0.7, -1.4), Vec3d(2.0, -0.5, -0.6)}) {
+      EXPECT_NEAR(sf.elevation(x, 0.7), airy.elevation(x, 0.7), 1e-14);
+      EXPECT_LT((sf.velocity(x, 0.7) - airy.velocity(x, 0.7)).norm(), 1e-12 * (1 + H));
+      EXPECT_LT((sf.acceleration(x, 0.7) - airy.acceleration(x, 0.7)).norm(), 1e-11 * (1 + H));
+      if (H < 1e-3) EXPECT_NEAR(sf.dynamic_pressure(x, 0.7), airy.dynamic_pressure(x, 0.7), 1e-3 * g * a);
+    }
+    double div, curl;
+    div_curl(sf, Vec3d(0.2, 0.1, -0.4), 0.2, div, curl);
+    EXPECT_NEAR(div, 0.0, 1e-6);
+    EXPECT_NEAR(curl, 0.0, 1e-6);
+  }
+  EXPECT_THROW(StreamFunctionWave(1.0, 1.0, 1.0, {}, {0.0}, 0.0), std::invalid_argument);
+  EXPECT_THROW(StreamFunctionWave(-1.0, 1.0, 1.0, {0.1}, {0.0, 0.1}, 0.0), std::invalid_argument);
+}
+
 }  // namespace gw::waves

@@ -143,15 +143,49 @@ def test_a_heavy_box_comes_to_rest_on_the_floor():
 
 
 def test_the_wedge_entry_at_a_coarse_resolution(tmp_path):
-    # Delta = 20 mm (6875 points, 31 steps, 5 s). Measured: the speed at 20 ms 3.70 m/s (experiment
-    # 2.56, BEM 2.77), RMS off the experiment over the first 20 ms 0.96 m/s; with the load summed
-    # over the boundary points instead 3.62 and 0.90 (cases/wedge_entry_2d/README.md has the finer
-    # spacings). c_S "auto" is 30 times the entry speed.
+    # Delta = 20 mm (6875 points, 28 steps, 2 s). Measured: the speed at 20 ms 3.93 m/s (experiment
+    # 2.56, BEM 2.77), RMS off the experiment over the first 20 ms 0.98 m/s (cases/wedge_entry_2d/
+    # README.md has the finer spacings, and test_the_wedge_entry_converges_to_the_experiment runs
+    # them). c_S "auto" is 30 times the entry speed.
     rec = cases.wedge_entry(tmp_path, spacings=(0.02,), loads_compared=False)[0]
     assert rec["sound_speed"] == pytest.approx(30 * 5.05, rel=0.01)
     assert 2.9 < rec["velocity_20ms_m_s"] < 4.4  # decelerating, from 5.05 m/s
     assert rec["rms_velocity_experiment_m_s"] < 1.2
     assert (tmp_path / "wedge_entry_velocity.png").stat().st_size > 0
+
+
+def test_a_body_in_the_fluid_turns_the_density_source_on():
+    # "auto": the density source 0.01 with a body the fluid is outside of, the density correction
+    # kept (docs/decisions/028-density-source-with-bodies.md); without bodies the source is 0
+    with_body = gw.Simulation(tank(density=500), name="box").settings
+    assert with_body.density_source == pytest.approx(0.01) and with_body.density_correction == 1.0
+    raw = tank(density=500)
+    del raw["patches"]["box"]
+    without = gw.Simulation(raw, name="still").settings
+    assert without.density_source == 0.0 and without.density_correction == 1.0
+    given = tank(density=500)
+    given["divergence_damping"] = {"density_source": 0.0}
+    assert gw.Simulation(given, name="box").settings.density_source == 0.0  # a value given is kept
+
+
+def test_a_wavemaker_turns_the_density_correction_off():
+    raw = tank()
+    del raw["patches"]["box"]
+    raw["fluid"]["flood_points"] = [[0.6, 0.1]]
+    raw["patches"]["piston"] = {"type": "solid", "geometry": "polyline", "points": [[0.2, 0.0], [0.2, 0.6]],
+                                "wavemaker": {"type": "piston", "height": 0.02, "period": 1.2, "depth": 0.3}}
+    st = gw.Simulation(raw, name="piston").settings
+    assert st.density_correction == 0.0 and st.density_source == pytest.approx(0.01)
+
+
+@pytest.mark.validation
+def test_the_wedge_entry_converges_to_the_experiment(tmp_path):
+    # 10 and 5 mm (about 2 min on 2 cores). Measured: RMS off the experiment 0.55 and 0.13 m/s, the
+    # speed at 20 ms 3.05 and 2.59 m/s (experiment 2.56); without the density source 0.84 and 0.69
+    recs = cases.wedge_entry(tmp_path, spacings=(0.01, 0.005), loads_compared=False)
+    coarse, fine = (r["rms_velocity_experiment_m_s"] for r in recs)
+    assert fine < 0.2 and fine < 0.5 * coarse
+    assert abs(recs[1]["velocity_20ms_m_s"] - 2.56) < 0.25
 
 
 def test_a_restart_continues_a_free_body_bit_for_bit(tmp_path):

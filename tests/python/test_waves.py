@@ -64,6 +64,65 @@ def test_stokes2_has_sharper_crests_and_the_same_height():
     assert s.steepness == pytest.approx(0.15 / s.wavelength)
 
 
+def test_fenton_satisfies_the_free_surface_conditions_of_a_steep_wave():
+    # the thesis's wave (table 5.5 #9) and one near breaking (H / lambda = 0.12 in 1 m of water)
+    for height, period in ((0.2196, 1.6), (0.45, 1.6)):
+        w = gw.waves.Fenton(height=height, period=period, depth=1.0, order=20 if height > 0.3 else 10)
+        x = np.linspace(0.0, w.wavelength, 41)
+        crest, trough = w.elevation([[0.0, 0.0], [w.wavelength / 2, 0.0]], 0.0)
+        assert crest - trough == pytest.approx(height, rel=1e-6)
+        eta = w.elevation(np.column_stack([x, 0 * x]), 0.3)
+        xx = np.linspace(0.0, w.wavelength, 4001)[:-1]
+        assert abs(w.elevation(np.column_stack([xx, 0 * xx]), 0.3).mean()) < 1e-9 * height  # mean level = still level
+        surface = np.column_stack([x, eta])
+        # dynamic condition: p = 0 on the surface, so p + rho g z = rho g eta there
+        np.testing.assert_allclose(w.dynamic_pressure(surface, 0.3, density=1000.0), 1000.0 * 9.80665 * eta,
+                                   atol=1e-4 * 1000 * 9.80665 * height)  # exact at the collocation points
+        # kinematic condition of a steady wave: (u - c) eta_x = w on the surface
+        h = 1e-6
+        slope = (w.elevation(np.column_stack([x + h, 0 * x]), 0.3) - w.elevation(np.column_stack([x - h, 0 * x]), 0.3)) / (2 * h)
+        u = w.velocity(surface, 0.3)
+        np.testing.assert_allclose((u[:, 0] - w.phase_speed) * slope, u[:, 1], atol=1e-4 * w.phase_speed)
+        # local acceleration = du/dt below the troughs
+        p = np.array([[0.3, -0.5]])
+        fd = (w.velocity(p, 0.3 + 1e-6) - w.velocity(p, 0.3 - 1e-6)) / 2e-6
+        np.testing.assert_allclose(w.acceleration(p, 0.3), fd, atol=1e-6)
+    # steep waves are longer and faster than Airy's; a gentle one is Airy's
+    a = gw.waves.Airy(height=0.2196, period=1.6, depth=1.0)
+    f = gw.waves.Fenton(height=0.2196, period=1.6, depth=1.0)
+    assert 1.02 < f.phase_speed / a.phase_speed < 1.05
+    gentle = gw.waves.Fenton(height=0.002, period=1.6, depth=1.0)
+    assert gentle.wavelength == pytest.approx(a.wavelength, rel=1e-4)
+    # its mass transport is Stokes's drift, E / (rho c) = g a^2 / (2 c)
+    assert gentle.mass_flux == pytest.approx(9.80665 * 0.001 ** 2 / (2 * a.phase_speed), rel=1e-2)
+    assert f.phase_speed_zero_mass_flux == pytest.approx(f.phase_speed - f.mass_flux / 1.0)
+    p = np.array([[0.4, -0.3], [1.3, -0.8]])
+    np.testing.assert_allclose(gentle.velocity(p, 0.2), gw.waves.Airy(height=0.002, period=1.6, depth=1.0,
+                                                                       stretching="none").velocity(p, 0.2), rtol=2e-3)
+
+
+def test_fenton_refuses_a_wave_beyond_breaking():
+    with pytest.raises(ValueError, match="Fenton: no steady wave of height 0.9 m"):
+        gw.waves.Fenton(height=0.9, period=1.6, depth=1.0)
+    with pytest.raises(ValueError, match="Fenton: order"):
+        gw.waves.Fenton(height=0.1, period=1.6, depth=1.0, order=1)
+
+
+def test_a_fenton_wave_from_the_case_file():
+    from greenwater.case import CaseError, validate_case
+
+    c = validate_case(_tank_case(waves={"theory": "fenton", "height": 0.05, "period": 1.2, "depth": 0.5,
+                                        "still_water_level": 0.5}))
+    w = gw.waves.from_case(c["waves"])
+    assert isinstance(w, gw.waves.Fenton) and w.order == 10 and w.height == 0.05
+    with pytest.raises(CaseError, match=r"waves\.order: only used by theory \"fenton\""):
+        validate_case(_tank_case(waves={"theory": "airy", "height": 0.05, "period": 1.2, "depth": 0.5,
+                                        "still_water_level": 0.5, "order": 8}))
+    with pytest.raises(CaseError, match=r"waves\.stretching: not used"):
+        validate_case(_tank_case(waves={"theory": "fenton", "height": 0.05, "period": 1.2, "depth": 0.5,
+                                        "still_water_level": 0.5, "stretching": "wheeler"}))
+
+
 def test_irregular_sea_from_a_spectrum():
     sea = gw.waves.Irregular(hs=0.1, tp=1.8, depth=1.5, spectrum="jonswap", gamma=3.3, components=150, seed=7)
     assert 4 * math.sqrt(sea.m0) == pytest.approx(0.1, rel=0.01)

@@ -2,7 +2,9 @@
 // spectrum, with Wheeler's stretching (2.48).
 #include "greenwater/waves/wave_field.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -155,6 +157,79 @@ double Stokes2::dynamic_pressure(const Vec3d& x, double t) const {
                        2 * omega_ * a2 * std::cosh(2 * k_ * (z + depth_)) * std::cos(2 * th);
   const Vec3d u = velocity(x, t);
   return -phi_t - 0.5 * u.squaredNorm() + a_ * a_ * omega_ * omega_ / (4 * s * s);
+}
+
+// ---- stream-function (Fenton) wave ----
+
+StreamFunctionWave::StreamFunctionWave(double wavenumber, double phase_speed, double depth, std::vector<double> B,
+                                       std::vector<double> E, double bernoulli, double direction, double phase,
+                                       double gravity)
+    : k_(wavenumber), c_(phase_speed), depth_(depth), B_(std::move(B)), E_(std::move(E)), R_(bernoulli),
+      theta_(direction), phi_(phase), g_(gravity) {
+  if (!(k_ > 0) || !(c_ > 0) || !(depth_ > 0) || !(g_ > 0) || !std::isfinite(k_ * c_ * depth_))
+    throw std::invalid_argument("StreamFunctionWave: wavenumber, phase speed, depth and gravity must be positive");
+  if (B_.empty() || E_.size() != B_.size() + 1)
+    throw std::invalid_argument("StreamFunctionWave: B needs N >= 1 coefficients and E N + 1");
+}
+
+double StreamFunctionWave::phase_at(const Vec3d& x, double t) const {
+  return k_ * (x[0] * std::cos(theta_) + x[1] * std::sin(theta_)) - k_ * c_ * t + phi_;
+}
+
+double StreamFunctionWave::elevation(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t);
+  double eta = 0;
+  for (std::size_t j = 0; j < E_.size(); ++j) eta += E_[j] * std::cos(double(j) * th);
+  return eta;
+}
+
+namespace {
+/// sum_j j B_j {cos, sin}(j th) {cosh, sinh}(j k Z) / cosh(j k d), and the same with j^2: the
+/// velocity's and the acceleration's series; the hyperbolic ratios as exponentials (no overflow
+/// for deep water: Z <= d + eta).
+struct FourierSums {
+  double cc = 0, ss = 0, sc2 = 0, cs2 = 0;
+};
+FourierSums fourier_sums(const std::vector<double>& B, double k, double Z, double d, double th) {
+  FourierSums s;
+  for (std::size_t i = 0; i < B.size(); ++i) {
+    const double j = double(i + 1), a = j * k;
+    const double e = std::exp(a * (Z - d)), f = std::exp(-a * (Z + d)), g = 1 + std::exp(-2 * a * d);
+    const double ch = (e + f) / g, sh = (e - f) / g;  // cosh(a Z) / cosh(a d), sinh(a Z) / cosh(a d)
+    const double c = std::cos(j * th), sn = std::sin(j * th);
+    s.cc += j * B[i] * c * ch;
+    s.ss += j * B[i] * sn * sh;
+    s.sc2 += j * j * B[i] * sn * ch;
+    s.cs2 += j * j * B[i] * c * sh;
+  }
+  return s;
+}
+}  // namespace
+
+Vec3d StreamFunctionWave::velocity(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t);
+  const double Z = std::clamp(std::min(x[2], elevation(x, t)) + depth_, 0.0, std::numeric_limits<double>::max());
+  const FourierSums s = fourier_sums(B_, k_, Z, depth_, th);
+  const double uh = k_ * s.cc, w = k_ * s.ss;
+  return {uh * std::cos(theta_), uh * std::sin(theta_), w};
+}
+
+Vec3d StreamFunctionWave::acceleration(const Vec3d& x, double t) const {  // d/dt at a fixed point: d(th)/dt = -k c
+  const double th = phase_at(x, t);
+  const double Z = std::clamp(std::min(x[2], elevation(x, t)) + depth_, 0.0, std::numeric_limits<double>::max());
+  const FourierSums s = fourier_sums(B_, k_, Z, depth_, th);
+  const double w = k_ * c_;
+  const double ah = k_ * w * s.sc2, aw = -k_ * w * s.cs2;
+  return {ah * std::cos(theta_), ah * std::sin(theta_), aw};
+}
+
+double StreamFunctionWave::dynamic_pressure(const Vec3d& x, double t) const {
+  const double th = phase_at(x, t);
+  const double Z = std::clamp(std::min(x[2], elevation(x, t)) + depth_, 0.0, std::numeric_limits<double>::max());
+  const FourierSums s = fourier_sums(B_, k_, Z, depth_, th);
+  const double u = k_ * s.cc - c_, w = k_ * s.ss;
+  // p / rho + g z = R - g Z - |u - c|^2 / 2 + g (Z - d)
+  return R_ - g_ * depth_ - 0.5 * (u * u + w * w);
 }
 
 // ---- spectra and irregular seas ----

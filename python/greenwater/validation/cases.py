@@ -382,6 +382,66 @@ def sloshing(out: Path, spacing: float = 0.005, until: dict | None = None, files
     return records
 
 
+# ---- LNG tank section, Bunnik & Huijsmans ------------------------------------------------------------------
+#: Thesis table 5.3: the average pressure impulse per period at the sensor after t = 15 s, experiment, Pa s
+LNG_IMPULSE = 9668.0
+
+
+def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start: float = 15.0) -> dict:
+    """The swaying LNG tank section of thesis §5.5.3 (cases/lng_tank_2d, appendix J's input file as
+    printed: single precision, BDF2, 200 Krylov iterations): the average pressure impulse per period
+    at the sensor over the whole periods after ``start`` against table 5.3 (9668 Pa s), and the
+    sensor's pressure as a chart (lng_tank_pressure.png). ``spacing``: None keeps the file's 10 mm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from greenwater.statistics import impulse_per_period
+
+    case = load("lng_tank_2d")
+    if spacing is not None:
+        case["resolution"]["spacing"] = spacing
+    dx = case["resolution"]["spacing"]
+    case["end_time"] = until
+    tag = f"lng_tank_{1000 * dx:g}mm"
+    sim = _simulation(case, tag)
+    t0 = time.perf_counter()
+    stopped = None
+    try:
+        sim.run(until=until, output=out / tag, progress=False)
+    except RuntimeError as e:
+        stopped = str(e)
+        print(f"LNG tank: {e}", flush=True)
+    wall = time.perf_counter() - t0
+    t, p = sim.probes["time"], sim.probes["tank.p0"]
+    period = sim.motion_period()
+    start = min(start, max(0.0, sim.time - period))
+    stats = impulse_per_period(t, p, period, start)
+    mean = stats["mean"]
+    capped = int(np.sum(np.asarray(sim.log["iterations"]) >= case["pressure_solver"]["max_iterations"]))
+    rec = _figures(f"LNG tank Δ={1000 * dx:g}mm", sim, wall, impulse_per_period_Pa_s=mean,
+                   impulse_experiment_Pa_s=LNG_IMPULSE,
+                   impulse_deviation=None if mean is None else mean / LNG_IMPULSE - 1,
+                   periods_averaged=stats["periods"], impulse_std_Pa_s=stats["std"], statistics_start_s=start,
+                   solves_at_iteration_cap=capped,
+                   volume_drift_max=float(np.max(np.abs(np.asarray(sim.log["volume"]) / sim.initial_volume - 1)))
+                   if sim.log["volume"] else 0.0, stopped=stopped, time_reached_s=sim.time)
+    fig, ax = plt.subplots(figsize=(8, 3.0))
+    ax.plot(t, p, lw=0.6, label=f"greenwater Δ = {1000 * dx:g} mm")
+    ax.axvline(start, color="0.6", lw=0.8, ls=":", label="statistics start")
+    got = "–" if mean is None else f"{mean:.0f}"
+    ax.set_title(f"LNG tank section: impulse per period {got} Pa s, experiment {LNG_IMPULSE:.0f} Pa s"
+                 + (" (run stopped early)" if stopped else ""), fontsize=9)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("sensor pressure [Pa]")
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    fig.savefig(out / "lng_tank_pressure.png", dpi=120)
+    plt.close(fig)
+    return rec
+
+
 # ---- sudden stop, Khezzar et al. ---------------------------------------------------------------------------
 SUDDEN_STOP_TIMES = (1.34, 1.68, 1.94, 2.04, 2.17, 2.44, 2.97)  # s: the snapshots of thesis §5.5.1
 
@@ -566,6 +626,7 @@ def floating_box_convergence(out: Path, runs: list) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     dx = np.array([r["spacing_m"] for r in runs])
     err = np.array([abs(r["draft_error"]) for r in runs])
@@ -573,6 +634,10 @@ def floating_box_convergence(out: Path, runs: list) -> None:
     ax.loglog(1000 * dx, 100 * err, "o-", label="|settled draft error|")
     ax.loglog(1000 * dx, 100 * err[-1] * dx / dx[-1], "k--", lw=0.8, label="first order")
     ax.axhline(2.0, color="r", ls=":", lw=0.8, label="goal 2 %")
+    ax.set_xticks(1000 * dx, [f"{1000 * x:g}" for x in dx])
+    ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+    ax.set_ylim(min(0.5, 0.5 * err.min() * 100), max(20.0, 2 * err.max() * 100))
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
     ax.set_xlabel("spacing Δ [mm]")
     ax.set_ylabel("draft error [%]")
     ax.legend(fontsize=7)
@@ -690,6 +755,9 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     lam, c = theory.wavelength, theory.phase_speed
     kd = theory.wavenumber * depth
     cg = 0.5 * c * (1 + 2 * kd / math.sinh(2 * kd))
+    # the nonlinear phase speed of a wave this steep (amplitude dispersion): the stream function's,
+    # with no mean mass transport (the closed tank returns the waves' drift as a current)
+    c_fenton = waves.Fenton(height=H, period=T, depth=depth).phase_speed_zero_mass_flux
     tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm"
     sim = _simulation(case, tag)
     t0 = time.perf_counter()
@@ -776,6 +844,8 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
                     phase_speed_m_s=speed, phase_speed_theory_m_s=c,
                     phase_speed_error=speed / c - 1 if np.isfinite(speed) else math.nan,
+                    phase_speed_fenton_m_s=c_fenton,
+                    phase_speed_error_fenton=speed / c_fenton - 1 if np.isfinite(speed) else math.nan,
                     reflection_coefficient=refl,
                     volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
                     heights_m={f"{x:g}": float(h) for x, h in zip(xs, heights)},
@@ -813,7 +883,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
           "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "wave_tank": None,
-          "determinism": None}
+          "lng_tank": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -870,6 +940,8 @@ def main(argv=None) -> int:
             for file in ("case.json", "case_flap.json"):
                 records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else
                                wave_tank(out, file=file))
+        elif name == "lng_tank":  # the file's 10 mm for 30 s; quick: 20 mm for two periods
+            records.append(lng_tank(out, spacing=0.02, until=6.5) if a.quick else lng_tank(out))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

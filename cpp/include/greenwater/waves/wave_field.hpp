@@ -87,6 +87,36 @@ class Stokes2 final : public RegularWave {
   double ursell() const;
 };
 
+/// A steady nonlinear regular wave by Fenton's Fourier approximation of the stream function
+/// (Rienecker & Fenton 1981; Fenton 1988), any steepness up to breaking. In the frame moving with
+/// the crest, X = x - c t from it, Z = z + d from the floor:
+///   u = k sum_j j B_j cos(j k X) cosh(j k Z) / cosh(j k d),  w = k sum_j j B_j sin(j k X) sinh(j k Z) / cosh(j k d),
+///   eta = sum_j E_j cos(j k X) (E_0 the mean level above the still-water level, 0 for a mean depth d),
+///   p / rho = R - g Z - ((u - c)^2 + w^2) / 2 (Bernoulli, steady in the moving frame),
+/// with zero mean Eulerian current. The coefficients come from a solver of the collocation
+/// equations (python/greenwater/waves.py: Fenton). Above the surface the kinematics are the
+/// surface's (the series is evaluated at min(z, eta)).
+class StreamFunctionWave final : public WaveField {
+ public:
+  StreamFunctionWave(double wavenumber, double phase_speed, double depth, std::vector<double> B, std::vector<double> E,
+                     double bernoulli, double direction = 0, double phase = 0, double gravity = standard_gravity);
+  double elevation(const Vec3d& x, double t) const override;
+  Vec3d velocity(const Vec3d& x, double t) const override;
+  Vec3d acceleration(const Vec3d& x, double t) const override;
+  double dynamic_pressure(const Vec3d& x, double t) const override;
+  double time_scale() const override { return 2 * 3.14159265358979323846 / (k_ * c_); }
+  double wavelength() const { return 2 * 3.14159265358979323846 / k_; }
+  double wavenumber() const { return k_; }
+  double phase_speed() const { return c_; }
+  double period() const { return time_scale(); }
+
+ private:
+  double phase_at(const Vec3d& x, double t) const;  // k X = k (x cos theta + y sin theta) - omega t + phi
+  double k_, c_, depth_;
+  std::vector<double> B_, E_;  // B_[j-1] = B_j, j = 1..N; E_[j] = E_j, j = 0..N
+  double R_, theta_, phi_, g_;
+};
+
 /// A uniform current: eta = 0, u = U.
 class UniformCurrent final : public WaveField {
  public:
