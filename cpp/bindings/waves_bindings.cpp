@@ -102,6 +102,18 @@ void bind_waves(py::module_& parent) {
       .def_property_readonly("wavenumber", &waves::StreamFunctionWave::wavenumber)
       .def_property_readonly("phase_speed", &waves::StreamFunctionWave::phase_speed)
       .def_property_readonly("period", &waves::StreamFunctionWave::period);
+  py::class_<waves::LatticeField, WaveField, std::shared_ptr<waves::LatticeField>>(m, "LatticeField")
+      .def(py::init([](std::vector<double> t, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                       std::vector<double> eta, std::vector<double> u, std::vector<double> p) {
+             try {
+               return std::make_shared<waves::LatticeField>(std::move(t), std::move(x), std::move(y), std::move(z),
+                                                            std::move(eta), std::move(u), std::move(p));
+             } catch (const std::invalid_argument& e) {
+               throw py::value_error(e.what());
+             }
+           }),
+           py::arg("t"), py::arg("x"), py::arg("y"), py::arg("z"), py::arg("eta"), py::arg("velocity"),
+           py::arg("pressure"));
   py::class_<waves::UniformCurrent, WaveField, std::shared_ptr<waves::UniformCurrent>>(m, "UniformCurrent")
       .def(py::init([](double u, double v, double w) { return std::make_shared<waves::UniformCurrent>(Vec3d(u, v, w)); }),
            py::arg("u"), py::arg("v"), py::arg("w"));

@@ -16,7 +16,9 @@ one up from the still-water level; the floor is at -depth. A regular wave travel
 eta = H/2 cos(phase) at x = 0, t = 0 when ``phase`` is 0 (a crest). SI units throughout.
 
 Theories: :class:`Airy` (linear, (2.43)-(2.47)), :class:`Stokes2` (second order), :class:`Fenton`
-(steep regular waves up to breaking: the stream function's Fourier approximation), :class:`Irregular`
+(steep regular waves up to breaking: the stream function's Fourier approximation), :class:`Lattice`
+(a field given on a lattice of nodes and times, or a Python function sampled onto one: the hook for
+a far-field solver), :class:`Irregular`
 (a linear sea from a JONSWAP or Pierson-Moskowitz spectrum, random phases from a seed, or from given
 components) and :class:`Current` (uniform). Above the still-water level linear kinematics are
 stretched by Wheeler's (2.48) unless ``stretching="none"``.
@@ -31,7 +33,7 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
+__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
 
 _w = _core.waves
 STANDARD_GRAVITY = 9.80665
@@ -268,6 +270,79 @@ class Fenton(WaveField):
     def __repr__(self) -> str:
         return (f"Fenton(height={self.height:g}, period={self.period:g}, depth={self.depth:g}, order={self.order}, "
                 f"wavelength={self.wavelength:.4g})")
+
+
+class Lattice(WaveField):
+    """A far field given on a lattice and interpolated linearly between its nodes and times: what a
+    potential-flow solver writes, or Python functions sampled onto nodes (:meth:`from_functions`).
+
+    ``t`` (nt,) s; ``x`` (nx,), in 3D ``y`` (ny,), horizontal nodes; ``z`` (nz,), heights above the
+    still-water level (the velocity's nodes), every axis increasing. ``elevation`` (nt, nx) or
+    (nt, nx, ny) m; ``velocity`` (nt, nx, nz, 2) or (nt, nx, ny, nz, 3) m/s; ``dynamic_pressure``
+    (the pressure beyond hydrostatics, Pa, the velocity's shape without its last axis) or None (0),
+    for ``density`` kg/m^3. Outside the lattice a point gets the nearest node's values, so nodes
+    should span the zone the field feeds, up to the highest crest."""
+
+    def __init__(self, t, x, z, elevation, velocity, y=None, dynamic_pressure=None, density: float = 1000.0):
+        t, x, z = (np.asarray(v, float).reshape(-1) for v in (t, x, z))
+        d = 2 if y is None else 3
+        y = np.zeros(1) if y is None else np.asarray(y, float).reshape(-1)
+        nt, nx, ny, nz = len(t), len(x), len(y), len(z)
+        horizontal = (nt, nx) if d == 2 else (nt, nx, ny)
+        eta = np.asarray(elevation, float)
+        if eta.shape != horizontal:
+            raise ValueError(f"Lattice: elevation must have shape {horizontal} (t, x{', y' if d == 3 else ''}), "
+                             f"got {eta.shape}")
+        u = np.asarray(velocity, float)
+        if u.shape != (*horizontal, nz, d):
+            raise ValueError(f"Lattice: velocity must have shape {(*horizontal, nz, d)} "
+                             f"(t, x{', y' if d == 3 else ''}, z, component), got {u.shape}")
+        if d == 2:  # to (t, y, x, z, 3) with y of one node and v = 0
+            eta = eta[:, None, :]
+            u = np.stack([u[..., 0], np.zeros_like(u[..., 0]), u[..., 1]], axis=-1)[:, None]
+        else:
+            eta = eta.transpose(0, 2, 1)
+            u = u.transpose(0, 2, 1, 3, 4)
+        p = []
+        if dynamic_pressure is not None:
+            q = np.asarray(dynamic_pressure, float)
+            if q.shape != (*horizontal, nz):
+                raise ValueError(f"Lattice: dynamic_pressure must have shape {(*horizontal, nz)}, got {q.shape}")
+            q = q[:, None] if d == 2 else q.transpose(0, 2, 1, 3)
+            p = (q / _positive("Lattice: density", density, "kg/m^3")).reshape(-1).tolist()
+        for name, a in (("elevation", eta), ("velocity", u)):
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"Lattice: {name} has values that are not finite")
+        self.dimensions = d
+        self.times, self.x, self.y, self.z = t, x, (y if d == 3 else None), z
+        self._field = _w.LatticeField(t.tolist(), x.tolist(), y.tolist(), z.tolist(), eta.reshape(-1).tolist(),
+                                      u.reshape(-1).tolist(), p)
+
+    @classmethod
+    def from_functions(cls, t, x, z, elevation, velocity, y=None, dynamic_pressure=None, density: float = 1000.0):
+        """Samples Python functions onto the lattice: ``elevation(points, t)`` -> (N,) for (N, d)
+        points at the still-water level, ``velocity(points, t)`` -> (N, d) and, if given,
+        ``dynamic_pressure(points, t)`` -> (N,) Pa at the lattice's nodes (any greenwater.waves
+        wave's methods have these signatures)."""
+        t, x, z = (np.asarray(v, float).reshape(-1) for v in (t, x, z))
+        if y is None:
+            surface = np.column_stack([x, np.zeros_like(x)])
+            X, Z = np.meshgrid(x, z, indexing="ij")
+            nodes = np.column_stack([X.ravel(), Z.ravel()])
+            shape = (len(x), len(z))
+        else:
+            y = np.asarray(y, float).reshape(-1)
+            X, Y = np.meshgrid(x, y, indexing="ij")
+            surface = np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)])
+            X, Y, Z = np.meshgrid(x, y, z, indexing="ij")
+            nodes = np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+            shape = (len(x), len(y), len(z))
+        d = nodes.shape[1]
+        eta = np.array([np.asarray(elevation(surface, ti), float).reshape(shape[:-1]) for ti in t])
+        u = np.array([np.asarray(velocity(nodes, ti), float).reshape(*shape, d) for ti in t])
+        p = None if dynamic_pressure is None else np.array(
+            [np.asarray(dynamic_pressure(nodes, ti), float).reshape(shape) for ti in t])
+        return cls(t, x, z, eta, u, y=y, dynamic_pressure=p, density=density)
 
 
 class Current(WaveField):

@@ -229,4 +229,32 @@ TEST(Waves, StreamFunctionWaveOfOneTermIsAiry) {
   EXPECT_THROW(StreamFunctionWave(-1.0, 1.0, 1.0, {0.1}, {0.0, 0.1}, 0.0), std::invalid_argument);
 }
 
+TEST(Waves, LatticeFieldIsExactForMultilinearData) {
+  // f = 1 + 2 t + 3 x - y + 0.5 z on uneven nodes: the multilinear blend reproduces it inside the
+  // lattice, and outside it gives the nearest node's value
+  const std::vector<double> t{0.0, 0.4, 1.0}, x{-1.0, 0.5, 2.0, 2.2}, y{0.0, 1.0}, z{-2.0, -0.5, 0.0};
+  auto f = [](double tt, double xx, double yy, double zz) { return 1 + 2 * tt + 3 * xx - yy + 0.5 * zz; };
+  std::vector<double> eta, u, p;
+  for (double tt : t)
+    for (double yy : y)
+      for (double xx : x) {
+        eta.push_back(f(tt, xx, yy, 0.0));
+        for (double zz : z) {
+          for (int a = 0; a < 3; ++a) u.push_back((a + 1) * f(tt, xx, yy, zz));
+          p.push_back(-f(tt, xx, yy, zz));
+        }
+      }
+  const LatticeField field(t, x, y, z, eta, u, p);
+  for (const Vec3d& q : {Vec3d(0.1, 0.3, -1.1), Vec3d(2.1, 0.9, -0.2), Vec3d(-0.7, 0.5, -1.9)}) {
+    const double tt = 0.77;
+    EXPECT_NEAR(field.elevation(q, tt), f(tt, q[0], q[1], 0.0), 1e-12);
+    EXPECT_NEAR(field.velocity(q, tt)[2], 3 * f(tt, q[0], q[1], q[2]), 1e-12);
+    EXPECT_NEAR(field.dynamic_pressure(q, tt), -f(tt, q[0], q[1], q[2]), 1e-12);
+  }
+  EXPECT_NEAR(field.velocity(Vec3d(5.0, 0.5, 1.0), 3.0)[0], f(1.0, 2.2, 0.5, 0.0), 1e-12);  // clamped
+  EXPECT_NEAR(field.time_scale(), 0.4, 1e-15);
+  EXPECT_THROW(LatticeField(t, x, y, z, eta, std::vector<double>(3), p), std::invalid_argument);
+  EXPECT_THROW(LatticeField({0.0, 0.0}, x, y, z, eta, u, p), std::invalid_argument);
+}
+
 }  // namespace gw::waves

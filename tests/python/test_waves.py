@@ -123,6 +123,62 @@ def test_a_fenton_wave_from_the_case_file():
                                         "still_water_level": 0.5, "stretching": "wheeler"}))
 
 
+def test_a_lattice_field_converges_on_the_field_it_samples():
+    # a function sampled onto a lattice and interpolated linearly: second order in the node spacing
+    a = gw.waves.Airy(height=0.1, period=1.6, depth=1.0)
+    rng = np.random.default_rng(1)
+    p = np.column_stack([rng.uniform(0.2, 3.8, 200), rng.uniform(-0.9, -0.1, 200)])
+    errors = []
+    for n in (40, 80):
+        lat = gw.waves.Lattice.from_functions(np.linspace(0, 3.2, 4 * n // 5 + 1), np.linspace(0, 4, n + 1),
+                                              np.linspace(-1, 0.1, n // 4 + 1), a.elevation, a.velocity,
+                                              dynamic_pressure=a.dynamic_pressure)
+        errors.append([np.abs(lat.velocity(p, 1.234) - a.velocity(p, 1.234)).max(),
+                       np.abs(lat.elevation(p, 1.234) - a.elevation(p, 1.234)).max(),
+                       np.abs(lat.dynamic_pressure(p, 1.234) - a.dynamic_pressure(p, 1.234)).max()])
+    ratio = np.array(errors[0]) / np.array(errors[1])
+    assert np.all(ratio > 3.3), ratio
+    # outside the lattice: the nearest node's values
+    lat = gw.waves.Lattice([0.0, 1.0], [0.0, 1.0], [-1.0, 0.0], np.array([[0.0, 0.1], [0.2, 0.3]]),
+                           np.ones((2, 2, 2, 2)))
+    assert lat.elevation([[5.0, 0.0]], 7.0)[0] == pytest.approx(0.3)
+    assert lat.elevation([[0.5, 0.0]], 0.5)[0] == pytest.approx(0.15)
+    np.testing.assert_allclose(lat.velocity([[0.5, 3.0]], 0.5), [[1.0, 1.0]])
+    assert lat.dynamic_pressure([[0.5, -0.5]], 0.5)[0] == 0.0
+
+
+def test_a_lattice_field_in_3d_and_its_errors():
+    a = gw.waves.Airy(height=0.05, period=1.2, depth=0.8, direction=0.4)
+    x, y, z, t = np.linspace(0, 2, 41), np.linspace(0, 1, 21), np.linspace(-0.8, 0.05, 18), np.linspace(0, 1.2, 25)
+    lat = gw.waves.Lattice.from_functions(t, x, z, a.elevation, a.velocity, y=y)
+    p = np.array([[0.73, 0.41, -0.3], [1.52, 0.88, -0.6]])
+    # (omega dt)^2 / 8 = 0.9 % from the 24 time steps per period: within 2 % of the amplitude
+    np.testing.assert_allclose(lat.velocity(p, 0.37), a.velocity(p, 0.37), atol=0.02 * 0.025 * 2 * math.pi / 1.2)
+    np.testing.assert_allclose(lat.elevation(p, 0.37), a.elevation(p, 0.37), atol=0.02 * 0.025)
+    with pytest.raises(ValueError, match=r"Lattice: velocity must have shape \(2, 2, 2, 2\)"):
+        gw.waves.Lattice([0, 1], [0, 1], [-1, 0], np.zeros((2, 2)), np.zeros((2, 2, 2, 3)))
+    with pytest.raises(ValueError, match="the time nodes must be finite and increasing"):
+        gw.waves.Lattice([1, 0], [0, 1], [-1, 0], np.zeros((2, 2)), np.zeros((2, 2, 2, 2)))
+    with pytest.raises(ValueError, match="Lattice: elevation must have shape"):
+        gw.waves.Lattice([0, 1], [0, 1], [-1, 0], np.zeros((2, 3)), np.zeros((2, 2, 2, 2)))
+
+
+def test_a_lattice_field_drives_a_relaxation_zone():
+    # a zone whose target is a current given on a lattice moves the fluid as the same current
+    # given as a theory does
+    t, x, z = [0.0, 10.0], [-1.0, 5.0], [-1.0, 1.0]
+    u = np.zeros((2, 2, 2, 2))
+    u[..., 0] = 0.2
+    runs = []
+    for target in (gw.waves.Lattice(t, x, z, np.zeros((2, 2)), u), gw.waves.Current([0.2, 0.0])):
+        sim = gw.Simulation(_tank_case(), name="lattice")
+        sim.add_relaxation_zone("left", [-1, -1], [1.5, 2], "-x", target=target, still_water_level=0.5)
+        sim.run(until=0.2, progress=False)
+        runs.append(sim.velocities)
+    assert np.abs(runs[0]).max() > 0.05
+    np.testing.assert_allclose(runs[0], runs[1], atol=1e-6)  # the blend of equal nodes rounds in the last bit
+
+
 def test_irregular_sea_from_a_spectrum():
     sea = gw.waves.Irregular(hs=0.1, tp=1.8, depth=1.5, spectrum="jonswap", gamma=3.3, components=150, seed=7)
     assert 4 * math.sqrt(sea.m0) == pytest.approx(0.1, rel=0.01)

@@ -232,6 +232,94 @@ double StreamFunctionWave::dynamic_pressure(const Vec3d& x, double t) const {
   return R_ - g_ * depth_ - 0.5 * (u * u + w * w);
 }
 
+// ---- a far field on a lattice ----
+
+LatticeField::LatticeField(std::vector<double> t, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+                           std::vector<double> eta, std::vector<double> velocity, std::vector<double> pressure)
+    : t_(std::move(t)), x_(std::move(x)), y_(std::move(y)), z_(std::move(z)), eta_(std::move(eta)),
+      u_(std::move(velocity)), p_(std::move(pressure)) {
+  auto increasing = [](const std::vector<double>& v, const char* name) {
+    if (v.empty()) throw std::invalid_argument(std::string("LatticeField: ") + name + " needs at least one node");
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]) || (i > 0 && !(v[i] > v[i - 1])))
+        throw std::invalid_argument(std::string("LatticeField: the ") + name + " nodes must be finite and increasing");
+  };
+  increasing(t_, "time");
+  increasing(x_, "x");
+  increasing(y_, "y");
+  increasing(z_, "z");
+  const std::size_t nodes = t_.size() * y_.size() * x_.size();
+  if (eta_.size() != nodes)
+    throw std::invalid_argument("LatticeField: the elevation needs nt * ny * nx = " + std::to_string(nodes) + " values, got " +
+                                std::to_string(eta_.size()));
+  if (u_.size() != 3 * nodes * z_.size())
+    throw std::invalid_argument("LatticeField: the velocity needs nt * ny * nx * nz * 3 = " +
+                                std::to_string(3 * nodes * z_.size()) + " values, got " + std::to_string(u_.size()));
+  if (!p_.empty() && p_.size() != nodes * z_.size())
+    throw std::invalid_argument("LatticeField: the dynamic pressure needs nt * ny * nx * nz = " +
+                                std::to_string(nodes * z_.size()) + " values, got " + std::to_string(p_.size()));
+  time_scale_ = 1.0;
+  for (std::size_t i = 1; i < t_.size(); ++i) time_scale_ = std::min(time_scale_, t_[i] - t_[i - 1]);
+}
+
+LatticeField::Bracket LatticeField::bracket(const std::vector<double>& nodes, double v) {
+  if (nodes.size() == 1 || v <= nodes.front()) return {0, 0.0};
+  if (v >= nodes.back()) return {nodes.size() - 2, 1.0};
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(nodes.begin(), nodes.end(), v) - nodes.begin()) - 1;
+  return {i, (v - nodes[i]) / (nodes[i + 1] - nodes[i])};
+}
+
+/// The multilinear blend of value(it, iy, ix, iz) over the (up to) 16 nodes around (x, t).
+template <class F>
+double LatticeField::blend(const Vec3d& x, double t, bool with_z, F&& value) const {
+  const Bracket bt = bracket(t_, t), bx = bracket(x_, x[0]), by = bracket(y_, x[1]);
+  const Bracket bz = with_z ? bracket(z_, x[2]) : Bracket{0, 0.0};
+  double sum = 0;
+  for (int a = 0; a < 2; ++a) {
+    const double wt = a ? bt.w : 1 - bt.w;
+    if (wt == 0) continue;
+    for (int b = 0; b < 2; ++b) {
+      const double wy = b ? by.w : 1 - by.w;
+      if (wy == 0) continue;
+      for (int c = 0; c < 2; ++c) {
+        const double wx = c ? bx.w : 1 - bx.w;
+        if (wx == 0) continue;
+        for (int d = 0; d < 2; ++d) {
+          const double wz = d ? bz.w : 1 - bz.w;
+          if (wz == 0) continue;
+          sum += wt * wy * wx * wz * value(bt.i + a, by.i + b, bx.i + c, bz.i + d);
+        }
+      }
+    }
+  }
+  return sum;
+}
+
+double LatticeField::elevation(const Vec3d& x, double t) const {
+  const std::size_t ny = y_.size(), nx = x_.size();
+  return blend(x, t, false, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t) {
+    return eta_[(it * ny + iy) * nx + ix];
+  });
+}
+
+Vec3d LatticeField::velocity(const Vec3d& x, double t) const {
+  const std::size_t ny = y_.size(), nx = x_.size(), nz = z_.size();
+  Vec3d u;
+  for (int a = 0; a < 3; ++a)
+    u[a] = blend(x, t, true, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
+      return u_[(((it * ny + iy) * nx + ix) * nz + iz) * 3 + std::size_t(a)];
+    });
+  return u;
+}
+
+double LatticeField::dynamic_pressure(const Vec3d& x, double t) const {
+  if (p_.empty()) return 0;
+  const std::size_t ny = y_.size(), nx = x_.size(), nz = z_.size();
+  return blend(x, t, true, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
+    return p_[((it * ny + iy) * nx + ix) * nz + iz];
+  });
+}
+
 // ---- spectra and irregular seas ----
 
 namespace {

@@ -130,6 +130,35 @@ class UniformCurrent final : public WaveField {
   Vec3d u_;
 };
 
+/// A far field given on a lattice: the elevation at horizontal nodes and times, the velocity and
+/// dynamic pressure at horizontal nodes, heights z and times, interpolated linearly in each (a
+/// potential-flow solver's output, or a function sampled in Python). Nodes along every axis
+/// increasing, not necessarily evenly spaced; outside the lattice the nearest node's values (so a
+/// point above the top height gets the top's kinematics). 2D fields have one y node.
+class LatticeField final : public WaveField {
+ public:
+  /// eta: nt * ny * nx values, index (it, iy, ix) -> (it * ny + iy) * nx + ix; velocity: 3 values per
+  /// (it, iy, ix, iz) node, index (((it * ny + iy) * nx + ix) * nz + iz) * 3; pressure (per unit
+  /// density, m^2/s^2) one per such node, or empty for zero.
+  LatticeField(std::vector<double> t, std::vector<double> x, std::vector<double> y, std::vector<double> z,
+               std::vector<double> eta, std::vector<double> velocity, std::vector<double> pressure = {});
+  double elevation(const Vec3d& x, double t) const override;
+  Vec3d velocity(const Vec3d& x, double t) const override;
+  double dynamic_pressure(const Vec3d& x, double t) const override;
+  double time_scale() const override { return time_scale_; }
+
+ private:
+  struct Bracket {  // the nodes i, i + 1 a coordinate lies between, and the weight of i + 1
+    std::size_t i;
+    double w;
+  };
+  static Bracket bracket(const std::vector<double>& nodes, double v);
+  template <class F>
+  double blend(const Vec3d& x, double t, bool with_z, F&& value) const;
+  std::vector<double> t_, x_, y_, z_, eta_, u_, p_;
+  double time_scale_;
+};
+
 /// One linear component of an irregular sea.
 struct WaveComponent {
   double amplitude, omega, wavenumber, phase, direction;
