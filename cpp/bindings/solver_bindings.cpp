@@ -154,6 +154,7 @@ void bind(py::module_& m, const std::string& suffix) {
                c.free_slip = t[0].cast<bool>();
                const auto v = t[1].cast<std::vector<double>>();
                for (int a = 0; a < Dim && a < static_cast<int>(v.size()); ++a) c.surface_velocity[a] = Real(v[a]);
+               if (t.size() > 2) c.open = t[2].cast<bool>();
                w.push_back(c);
              }
              const auto iv = points_of<Dim, Real>(initial_velocity.attr("reshape")(1, Dim), "initial_velocity");

@@ -167,7 +167,10 @@ wave_probes                        free-surface elevation along the vertical (la
 A patch (``patches.NAME``):
 
 =================  ============================================================================
-type               "solid" | "free_surface" (required)
+type               "solid" | "free_surface" | "open" (required); "open": an open boundary
+                   (§3.9.3) fluid leaves through: the velocity constant across it, the pressure's
+                   Neumann condition (2.30), points behind it removed; no points are created
+                   there (an inlet, not built, would)
 geometry           "polyline" (2D) | "triangle" (3D) | "quad" (3D) | "box" | "mesh" (3D) (required)
 points             polyline: >= 2 d-points; triangle: 3 points; quad: 4 points
 closed             polyline only [true when the first point equals the last]
@@ -787,7 +790,7 @@ class _Validator:
     def patch(self, path, raw):
         every = tuple(CASE_DEFAULTS["patch"]) + tuple(f for fs in _GEOMETRY_FIELDS.values() for f in fs)
         raw = self.obj(path, raw, tuple(dict.fromkeys(every))) or {}
-        kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface")) if "type" in raw else None
+        kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface", "open")) if "type" in raw else None
         geometry = self.choice(f"{path}.geometry", raw["geometry"], tuple(GEOMETRIES)) if "geometry" in raw else None
         for key in ("type", "geometry"):
             if key not in raw:
@@ -801,7 +804,7 @@ class _Validator:
         for key in raw:
             if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
                 self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
-        if kind == "free_surface":
+        if kind in ("free_surface", "open"):
             for key in ("wall", "wall_velocity", *MOTION_FIELDS, *FREE_FIELDS, "body", "centre_of_gravity", "frame"):
                 if key in raw:
                     what = "walls" if key.startswith("wall") else "motion"

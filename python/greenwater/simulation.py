@@ -146,7 +146,7 @@ class Simulation:
             hi = np.minimum(hi, c["domain"]["max"])
         # The lattice's cell faces line up with the lowest patch coordinate (a box tank's walls), and
         # the box spans a whole number of cells, so an L x H tank holds (L/Delta)(H/Delta) points.
-        wall_lo, _ = world_bounds(c, types=("solid",))
+        wall_lo, _ = world_bounds(c, types=("solid", "open"))
         lo = wall_lo - self.spacing * np.ceil((wall_lo - lo) / self.spacing + 2)
         hi = lo + np.ceil((hi - lo) / self.spacing + 2) * self.spacing
         _check_lattice(lo, hi, self.spacing, self.dtype)
@@ -171,9 +171,9 @@ class Simulation:
         #: layers, up to half a layer off a free surface between lattice faces (initial_fill.py)
         self.fill = {"volume_requested": float(region_volume), "volume_filled": len(points) * self.spacing ** d}
         self.initial_points = len(points)
-        solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] == "solid"]
-        walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d))
-                 for n, _ in solids]
+        solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] in ("solid", "open")]
+        walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d),
+                  c["patches"][n]["type"] == "open") for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
         # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto":
         # 20 U for a tank that holds the fluid and moves with it (the flow it drives reaches about

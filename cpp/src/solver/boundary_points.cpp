@@ -121,7 +121,13 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
     cloud_.normal[k] = n;
     cloud_.parent[k] = bparent[b];
     cloud_.patch[k] = bpatch[b];
-    cloud_.kind[k] = w.free_slip ? PointKind::free_slip_wall : PointKind::wall;
+    cloud_.kind[k] = w.open ? PointKind::open : w.free_slip ? PointKind::free_slip_wall : PointKind::wall;
+    if (w.open) {  // the velocity constant across an open boundary, its acceleration the parent's (2.30)
+      cloud_.velocity[k] = cloud_.velocity[bparent[b]];
+      cloud_.acceleration[k] = cloud_.acceleration[bparent[b]];
+      cloud_.pressure[k] = cloud_.pressure[bparent[b]];
+      continue;
+    }
     if (w.free_slip) {
       const VecT up = cloud_.velocity[bparent[b]];
       cloud_.velocity[k] = up - (up - g).dot(n) * n;
@@ -143,6 +149,7 @@ void FluidSolver<Dim, Real, B>::enforce_walls(const std::vector<VecT>& before) {
   const Real clear = Real(settings_.wall_clearance) * delta_;
   const Real reach = Real(3) * delta_ + clear;
   for (std::size_t p = 0; p < patches_.size(); ++p) {
+    if (walls_[p].open) continue;  // fluid crosses an open boundary (remove_outside removes it behind)
     WallConstraintKernel<Dim, Real> k;
     k.patch = patches_[p].view();
     k.surface_velocity = walls_[p].surface_velocity;

@@ -8,14 +8,24 @@ namespace gw {
 
 using detail::compact;
 
-/// Step 15 of §4.1: points outside the domain box, or with non-finite state, are removed.
+/// Step 15 of §4.1: points outside the domain box, behind an open boundary (§3.9.3: on the side
+/// its normal points to, within 3 Delta of it), or with non-finite state, are removed.
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::remove_outside() {
+  std::vector<std::uint8_t> behind(static_cast<std::size_t>(n_fluid_), 0);
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    if (!walls_[p].open) continue;
+    std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
+    closest_points(patches_[p], Span<const VecT>{cloud_.position.data(), n_fluid_},
+                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(3) * delta_);
+    for (Index i = 0; i < n_fluid_; ++i)
+      if (c[static_cast<std::size_t>(i)].found() && c[static_cast<std::size_t>(i)].signed_distance > 0) behind[i] = 1;
+  }
   std::vector<Index> keep;
   keep.reserve(static_cast<std::size_t>(n_fluid_));
   for (Index i = 0; i < n_fluid_; ++i) {
     const VecT& x = cloud_.position[i];
-    bool ok = x.allFinite() && cloud_.velocity[i].allFinite();
+    bool ok = x.allFinite() && cloud_.velocity[i].allFinite() && !behind[i];
     if (ok && settings_.has_domain)
       for (int a = 0; a < Dim; ++a) ok &= x[a] >= Real(settings_.domain_lo[a]) && x[a] <= Real(settings_.domain_hi[a]);
     if (ok) keep.push_back(i);

@@ -109,6 +109,18 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
     for (const auto& q : c)
       if (q.found() && q.feature == Feature::interior) (q.signed_distance > 0 ? pos : neg)++;
     if (pos > neg) patch.flip();
+    const bool open = walls_[static_cast<std::size_t>(&patch - patches_.data())].open;
+    if (pos + neg == 0 && open && n_fluid_ > 0) {
+      // an open boundary no fluid is near yet (the far end of a dry bed): the fluid is on its
+      // negative side, as the closest fluid point at any distance says
+      std::vector<ClosestPoint<Dim, Real>> all(static_cast<std::size_t>(n_fluid_));
+      closest_points(patch, Span<const VecT>{cloud_.position.data(), n_fluid_},
+                     Span<ClosestPoint<Dim, Real>>{all.data(), n_fluid_});
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < all.size(); ++i)
+        if (all[i].distance < all[best].distance) best = i;
+      if (all[best].signed_distance > 0) patch.flip();
+    }
     if (pos + neg == 0 && patch.closed() && n_fluid_ > 0) {
       // no fluid near it (a body above the water): a closed patch holding the fluid is a tank,
       // whose normals point outwards; any other is a body, whose normals point into it

@@ -382,6 +382,152 @@ def sloshing(out: Path, spacing: float = 0.005, until: dict | None = None, files
     return records
 
 
+# ---- Ritter's dam break through an open boundary -----------------------------------------------------------
+def ritter_depth(x, t: float, h0: float, x0: float, g: float = G) -> np.ndarray:
+    """Ritter's (1892) depth on a dry frictionless bed, the dam at x0 removed at t = 0: h0 upstream
+    of the rarefaction's head (x0 - c0 t), (2 c0 - (x - x0) / t)^2 / (9 g) up to the front x0 + 2 c0 t,
+    c0 = sqrt(g h0), dry beyond."""
+    c0 = math.sqrt(g * h0)
+    xi = np.asarray(x, float) - x0
+    if t <= 0:
+        return np.where(xi <= 0, h0, 0.0)
+    return np.where(xi < -c0 * t, h0, np.where(xi > 2 * c0 * t, 0.0, (2 * c0 - xi / t) ** 2 / (9 * g)))
+
+
+def _column_depth(x, spacing: float, edges) -> np.ndarray:
+    """The depth in each bin: the points' area (spacing^d per point, d = 2) over the bin's width."""
+    n, _ = np.histogram(np.asarray(x, float), bins=edges)
+    return n * spacing ** 2 / np.diff(edges)
+
+
+def ritter(out: Path, spacings=(0.02, 0.01, 0.005), times=(0.2, 0.4, 0.6), reflection_spacing: float = 0.01,
+           reflection_until: float = 2.0) -> list:
+    """The dam break of cases/ritter_open_2d on a dry frictionless bed against Ritter's solution,
+    at each spacing: the depth (the points' area per 4 cm of channel) against Ritter's over the
+    rarefaction, from its head to three quarters of the way to the front, RMS in units of h0 at
+    each of ``times`` and over them (before the rarefaction reflected from the upstream wall, at
+    x0 / c0 = 0.71 s, reaches that span; early on the flow is not yet hydrostatic, as Ritter's
+    shallow-water solution assumes); the front (the furthest point) and its speed over the times
+    against 2 c0. Then the open boundary: the same run in a channel twice as long, whose end the
+    water does not reach by ``reflection_until``, against the 3 m one at 2.5 and 2.86 m: the
+    largest depth difference and the mean one where the water is (what a reflection would raise),
+    in units of h0. Charts ritter_depth.png,
+    ritter_convergence.png, ritter_open_boundary.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import matplotlib.ticker
+
+    base = load("ritter_open_2d")
+    column = base["patches"]["column"]["points"]
+    x0, h0 = column[0][0], column[1][1]
+    c0 = math.sqrt(G * h0)
+    length = base["patches"]["outlet"]["points"][0][0]
+    edges = np.arange(0.0, length + 1e-9, 0.04)
+    xc = 0.5 * (edges[1:] + edges[:-1])
+    records, profiles = [], {}
+    for dx in spacings:
+        case = copy.deepcopy(base)
+        case["resolution"]["spacing"] = dx
+        case["end_time"] = max(times)
+        tag = f"ritter_{1000 * dx:g}mm"
+        sim = _simulation(case, tag)
+        t0 = time.perf_counter()
+        errs, fronts, prof = [], [], []
+        for t in times:
+            sim.run(until=t, output=out / tag, progress=False)
+            x = sim.positions[:, 0]
+            h = _column_depth(x, dx, edges)
+            xi = xc - x0
+            span = (xi > -c0 * t) & (xi < 1.5 * c0 * t)
+            errs.append(float(np.sqrt(np.mean((h[span] - ritter_depth(xc[span], t, h0, x0)) ** 2))) / h0)
+            fronts.append(float(x.max()))
+            prof.append(h)
+        wall = time.perf_counter() - t0
+        speed = float(np.polyfit(times, fronts, 1)[0])
+        profiles[dx] = prof
+        records.append(_figures(f"Ritter dam break Δ={1000 * dx:g}mm", sim, wall, spacing_m=dx,
+                                depth_rms_h0=float(np.sqrt(np.mean(np.square(errs)))),
+                                depth_rms_h0_at={f"{t:g}": e for t, e in zip(times, errs)},
+                                front_m={f"{t:g}": f for t, f in zip(times, fronts)},
+                                front_ritter_m={f"{t:g}": x0 + 2 * c0 * t for t in times},
+                                front_speed_m_s=speed, front_speed_error=speed / (2 * c0) - 1,
+                                volume_drift_max=float(np.max(np.abs(np.asarray(sim.log["volume"]) / sim.initial_volume - 1))),
+                                time_reached_s=sim.time))
+    # the open boundary: the 3 m channel against one twice as long
+    series = {}
+    probes = (2.5, 2.86)
+    for factor in (1, 2):
+        case = copy.deepcopy(base)
+        case["resolution"]["spacing"] = reflection_spacing
+        end = length * factor
+        case["patches"]["channel"]["points"][-1] = [end, 0.0]
+        case["patches"]["outlet"]["points"] = [[end, p[1]] for p in base["patches"]["outlet"]["points"]]
+        case["domain"]["max"][0] = end + 0.5
+        case["end_time"] = reflection_until
+        tag = f"ritter_open_{factor * length:g}m"
+        sim = _simulation(case, tag)
+        ts = np.arange(0.05, reflection_until + 1e-9, 0.05)
+        rows = []
+        t0 = time.perf_counter()
+        for t in ts:
+            sim.run(until=t, output=out / tag, progress=False)
+            x = sim.positions[:, 0]
+            rows.append([float(np.sum((x > p - 0.04) & (x < p + 0.04))) * reflection_spacing ** 2 / 0.08 for p in probes])
+        series[factor] = (ts, np.asarray(rows), int(sum(sim.log["removed"])), sim, time.perf_counter() - t0)
+    ts, short, removed, sim_short, wall_short = series[1]
+    long_ = series[2][1]
+    diff = float(np.max(np.abs(short - long_))) / h0
+    wet = long_ > 0
+    bias = float(np.mean((short - long_)[wet])) / h0 if wet.any() else math.nan  # a reflection would raise it
+    out_volume = removed * reflection_spacing ** 2
+    records.append(_figures(f"Ritter open boundary Δ={1000 * reflection_spacing:g}mm", sim_short, wall_short,
+                            depth_difference_max_h0=diff, depth_difference_mean_h0=bias, points_left=removed, volume_left_m2=out_volume,
+                            volume_left_fraction=out_volume / (x0 * h0), time_reached_s=sim_short.time))
+    fig, axes = plt.subplots(len(times), 1, figsize=(7, 2.3 * len(times)), sharex=True)
+    xs = np.linspace(0, length, 601)
+    for ax, (i, t) in zip(np.atleast_1d(axes), enumerate(times)):
+        ax.plot(xs, ritter_depth(xs, t, h0, x0), "k--", lw=1, label="Ritter (1892)")
+        for dx in spacings:
+            ax.step(xc, profiles[dx][i], where="mid", lw=0.9, label=f"greenwater Δ = {1000 * dx:g} mm")
+        ax.set_ylabel("depth [m]")
+        ax.set_title(f"t = {t:g} s", fontsize=9)
+        ax.set_ylim(0, 1.15 * h0)
+    np.atleast_1d(axes)[0].legend(fontsize=7)
+    np.atleast_1d(axes)[-1].set_xlabel("x [m]")
+    fig.tight_layout()
+    fig.savefig(out / "ritter_depth.png", dpi=120)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(4.8, 3.6))
+    rec = [r for r in records if "spacing_m" in r]
+    d = np.array([r["spacing_m"] for r in rec])
+    ax.loglog(1000 * d, [100 * r["depth_rms_h0"] for r in rec], "o-", label="depth RMS / h0")
+    ax.loglog(1000 * d, [100 * abs(r["front_speed_error"]) for r in rec], "s-", label="|front speed error|")
+    ax.set_xticks(1000 * d, [f"{1000 * x:g}" for x in d])
+    ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+    ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.set_xlabel("spacing Δ [mm]")
+    ax.set_ylabel("error [%]")
+    ax.legend(fontsize=7)
+    ax.set_title("Ritter dam break under refinement", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "ritter_convergence.png", dpi=130)
+    plt.close(fig)
+    fig, ax = plt.subplots(figsize=(7, 3))
+    for j, p in enumerate(probes):
+        ax.plot(ts, short[:, j], lw=1.0, color=f"C{j}", label=f"x = {p:g} m, open end at {length:g} m")
+        ax.plot(ts, long_[:, j], lw=1.0, ls="--", color=f"C{j}", label=f"x = {p:g} m, channel {2 * length:g} m")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("depth [m]")
+    ax.set_title(f"Open boundary: largest depth difference {100 * diff:.1f} % of h0", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "ritter_open_boundary.png", dpi=120)
+    plt.close(fig)
+    return records
+
+
 # ---- LNG tank section, Bunnik & Huijsmans ------------------------------------------------------------------
 #: Thesis table 5.3: the average pressure impulse per period at the sensor after t = 15 s, experiment, Pa s
 LNG_IMPULSE = 9668.0
@@ -883,7 +1029,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
           "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "wave_tank": None,
-          "lng_tank": None, "determinism": None}
+          "lng_tank": None, "ritter": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -942,6 +1088,9 @@ def main(argv=None) -> int:
                                wave_tank(out, file=file))
         elif name == "lng_tank":  # the file's 10 mm for 30 s; quick: 20 mm for two periods
             records.append(lng_tank(out, spacing=0.02, until=6.5) if a.quick else lng_tank(out))
+        elif name == "ritter":  # quick: 20 mm only, the open-boundary check at 20 mm to 1.5 s
+            records += (ritter(out, spacings=(0.02,), reflection_spacing=0.02, reflection_until=1.5) if a.quick
+                        else ritter(out))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

@@ -37,6 +37,11 @@ struct FreeBodyProperties;  // greenwater/solver/free_body.hpp
 template <int Dim, class Real>
 struct WallCondition {
   bool free_slip = false;
+  // An open boundary (§3.9.3) instead of a wall: its boundary points carry their parent's velocity
+  // and acceleration (the velocity constant across it; the pressure's Neumann row (3.75) then
+  // reads n.grad p = rho n.(f - nu curl curl u - a), (2.30)), fluid points cross it freely and are
+  // removed once behind it. Points are not created there: fluid that enters leaves a gap.
+  bool open = false;
   Vec<Dim, Real> surface_velocity = Vec<Dim, Real>::Zero();  // tangential velocity of a fixed wall (a lid)
 };
 
