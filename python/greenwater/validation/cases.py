@@ -874,7 +874,8 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
 
 
 # ---- numerical wave tank -----------------------------------------------------------------------------------
-def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str = "case.json") -> dict:
+def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str = "case.json",
+              overrides: dict | None = None, tag_suffix: str = "") -> dict:
     """The numerical wave tank (cases/wave_tank_2d): a piston wavemaker's regular wave (thesis table
     5.5 #9) along the tank. The wave height at every wave probe, averaged over the whole periods
     after the wave train's front (group speed) and the ramp have passed, against the target height
@@ -882,7 +883,8 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     depths) on; the phase speed from the crests' arrival between the first and last of those probes
     against theory; the reflection coefficient from the three-probe triple (Mansard & Funke) over
     the last whole periods; the fluid volume's largest change. ``file``: case.json (a piston) or
-    case_flap.json. Chart wave_tank_{piston,flap}.png."""
+    case_flap.json; ``overrides``: case sections merged in (nested objects key by key, as in
+    dam_break), ``tag_suffix`` added to the run's name. Chart wave_tank_{piston,flap}{tag_suffix}.png."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -892,7 +894,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     from greenwater.wave_analysis import harmonic_height, phase_profile, reflection, wave_height
 
     with open(_repo() / "cases" / "wave_tank_2d" / file, encoding="utf-8") as f:
-        case = json.load(f)
+        case = _merge(json.load(f), overrides)
     case["resolution"]["spacing"] = spacing
     case["end_time"] = until
     wm = next(p["wavemaker"] for p in case["patches"].values() if "wavemaker" in p)
@@ -903,8 +905,11 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     cg = 0.5 * c * (1 + 2 * kd / math.sinh(2 * kd))
     # the nonlinear phase speed of a wave this steep (amplitude dispersion): the stream function's,
     # with no mean mass transport (the closed tank returns the waves' drift as a current)
-    c_fenton = waves.Fenton(height=H, period=T, depth=depth).phase_speed_zero_mass_flux
-    tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm"
+    try:
+        c_fenton = waves.Fenton(height=H, period=T, depth=depth, order=20).phase_speed_zero_mass_flux
+    except ValueError:  # beyond the steady waves' limit
+        c_fenton = math.nan
+    tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm{tag_suffix}"
     sim = _simulation(case, tag)
     t0 = time.perf_counter()
     stopped = None
@@ -982,9 +987,9 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     ax3.set_ylabel("volume change [%]")
     fig.suptitle(f"Wave tank, {wm['type']}: H = {H:g} m, T = {T:g} s, d = {depth:g} m (λ = {lam:.3g} m)", fontsize=9)
     fig.tight_layout()
-    fig.savefig(out / f"wave_tank_{wm['type']}.png", dpi=130)
+    fig.savefig(out / f"wave_tank_{wm['type']}{tag_suffix}.png", dpi=130)
     plt.close(fig)
-    return _figures(f"wave tank {wm['type']} Δ={1000 * spacing:g}mm", sim, wall, target_height_m=H,
+    return _figures(f"wave tank {wm['type']} Δ={1000 * spacing:g}mm{tag_suffix}", sim, wall, target_height_m=H,
                     height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
                     height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
                     crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
