@@ -131,25 +131,15 @@ class WaveField:
         return p[0] if single else p
 
 
-class _Regular(WaveField):
-    _theory = None
+class _Periodic(WaveField):
+    """What a regular wave of any theory reports: its wavelength, wavenumber, phase speed and
+    steepness (the theory's own: linear for Airy and Stokes2, nonlinear for Fenton)."""
 
-    def __init__(self, height: float, period: float, depth: float, direction: float = 0.0, phase: float = 0.0,
-                 stretching: str = "wheeler", gravity: float = STANDARD_GRAVITY):
-        name = type(self).__name__
-        self.height = _positive(f"{name}: height", height, "m", allow_zero=True)
-        self.period = _positive(f"{name}: period", period, "s")
-        self.depth = _positive(f"{name}: depth", depth, "m")
-        self.direction = _finite(f"{name}: direction", direction)
-        self.phase = _finite(f"{name}: phase", phase)
-        self.stretching = _choice(f"{name}: stretching", stretching, STRETCHINGS)
-        self.gravity = _positive(f"{name}: gravity", gravity, "m/s^2")
-        self._field = self._theory(self.height, self.period, self.depth, self.direction, self.phase, self.stretching,
-                                   self.gravity)
+    height: float
 
     @property
     def wavelength(self) -> float:
-        """m, from the linear dispersion relation (2.45)."""
+        """m."""
         return self._field.wavelength
 
     @property
@@ -165,6 +155,23 @@ class _Regular(WaveField):
     def steepness(self) -> float:
         """H / lambda; Le Mehaute: linear theory is strictly valid below 0.0062, breaking near 0.142 tanh(kd)."""
         return self.height / self.wavelength
+
+
+class _Regular(_Periodic):
+    _theory = None
+
+    def __init__(self, height: float, period: float, depth: float, direction: float = 0.0, phase: float = 0.0,
+                 stretching: str = "wheeler", gravity: float = STANDARD_GRAVITY):
+        name = type(self).__name__
+        self.height = _positive(f"{name}: height", height, "m", allow_zero=True)
+        self.period = _positive(f"{name}: period", period, "s")
+        self.depth = _positive(f"{name}: depth", depth, "m")
+        self.direction = _finite(f"{name}: direction", direction)
+        self.phase = _finite(f"{name}: phase", phase)
+        self.stretching = _choice(f"{name}: stretching", stretching, STRETCHINGS)
+        self.gravity = _positive(f"{name}: gravity", gravity, "m/s^2")
+        self._field = self._theory(self.height, self.period, self.depth, self.direction, self.phase, self.stretching,
+                                   self.gravity)
 
     def __repr__(self) -> str:
         return (f"{type(self).__name__}(height={self.height:g}, period={self.period:g}, depth={self.depth:g}, "
@@ -194,7 +201,7 @@ class Stokes2(_Regular):
         return self._field.ursell
 
 
-class Fenton(WaveField):
+class Fenton(_Periodic):
     """A steady regular wave of any steepness up to breaking: Fenton's Fourier approximation of the
     stream function (Rienecker & Fenton 1981; Fenton 1988) with ``order`` terms, solved by
     raschii (its collocation equations, Newton's method with steps in height), zero mean Eulerian
@@ -238,20 +245,6 @@ class Fenton(WaveField):
                                             E.tolist(), float(w.data["R"]), self.direction, self.phase, self.gravity)
 
     @property
-    def wavelength(self) -> float:
-        """m, the nonlinear solution's."""
-        return self._field.wavelength
-
-    @property
-    def wavenumber(self) -> float:
-        return self._field.wavenumber
-
-    @property
-    def phase_speed(self) -> float:
-        """lambda / T (m/s), the nonlinear solution's."""
-        return self._field.phase_speed
-
-    @property
     def mass_flux(self) -> float:
         """The mean mass transport per unit width and density (m^2/s) under the wave, c d - Q (Q the
         volume flux in the wave's frame): what a closed tank returns as a current."""
@@ -261,11 +254,6 @@ class Fenton(WaveField):
     def phase_speed_zero_mass_flux(self) -> float:
         """The phase speed where the mean mass transport is zero (a closed wave tank): c - mass_flux / d."""
         return self.phase_speed - self.mass_flux / self.depth
-
-    @property
-    def steepness(self) -> float:
-        """H / lambda."""
-        return self.height / self.wavelength
 
     def __repr__(self) -> str:
         return (f"Fenton(height={self.height:g}, period={self.period:g}, depth={self.depth:g}, order={self.order}, "

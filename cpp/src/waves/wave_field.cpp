@@ -269,55 +269,51 @@ LatticeField::Bracket LatticeField::bracket(const std::vector<double>& nodes, do
   return {i, (v - nodes[i]) / (nodes[i + 1] - nodes[i])};
 }
 
-/// The multilinear blend of value(it, iy, ix, iz) over the (up to) 16 nodes around (x, t).
+/// The multilinear blend around (x, t): add(weight, it, iy, ix, iz) for each of the (up to) 16
+/// lattice nodes with a non-zero weight (without z, the elevation's 8).
 template <class F>
-double LatticeField::blend(const Vec3d& x, double t, bool with_z, F&& value) const {
-  const Bracket bt = bracket(t_, t), bx = bracket(x_, x[0]), by = bracket(y_, x[1]);
-  const Bracket bz = with_z ? bracket(z_, x[2]) : Bracket{0, 0.0};
-  double sum = 0;
-  for (int a = 0; a < 2; ++a) {
-    const double wt = a ? bt.w : 1 - bt.w;
-    if (wt == 0) continue;
-    for (int b = 0; b < 2; ++b) {
-      const double wy = b ? by.w : 1 - by.w;
-      if (wy == 0) continue;
-      for (int c = 0; c < 2; ++c) {
-        const double wx = c ? bx.w : 1 - bx.w;
-        if (wx == 0) continue;
-        for (int d = 0; d < 2; ++d) {
-          const double wz = d ? bz.w : 1 - bz.w;
-          if (wz == 0) continue;
-          sum += wt * wy * wx * wz * value(bt.i + a, by.i + b, bx.i + c, bz.i + d);
-        }
-      }
+void LatticeField::blend(const Vec3d& x, double t, bool with_z, F&& add) const {
+  const Bracket b[4] = {bracket(t_, t), bracket(y_, x[1]), bracket(x_, x[0]),
+                        with_z ? bracket(z_, x[2]) : Bracket{0, 0.0}};
+  for (int corner = 0; corner < 16; ++corner) {
+    double w = 1;
+    std::size_t i[4];
+    for (int k = 0; k < 4; ++k) {
+      const int up = (corner >> k) & 1;
+      w *= up ? b[k].w : 1 - b[k].w;
+      i[k] = b[k].i + std::size_t(up);
     }
+    if (w != 0) add(w, i[0], i[1], i[2], i[3]);
   }
-  return sum;
 }
 
 double LatticeField::elevation(const Vec3d& x, double t) const {
   const std::size_t ny = y_.size(), nx = x_.size();
-  return blend(x, t, false, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t) {
-    return eta_[(it * ny + iy) * nx + ix];
+  double eta = 0;
+  blend(x, t, false, [&](double w, std::size_t it, std::size_t iy, std::size_t ix, std::size_t) {
+    eta += w * eta_[(it * ny + iy) * nx + ix];
   });
+  return eta;
 }
 
 Vec3d LatticeField::velocity(const Vec3d& x, double t) const {
   const std::size_t ny = y_.size(), nx = x_.size(), nz = z_.size();
-  Vec3d u;
-  for (int a = 0; a < 3; ++a)
-    u[a] = blend(x, t, true, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
-      return u_[(((it * ny + iy) * nx + ix) * nz + iz) * 3 + std::size_t(a)];
-    });
+  Vec3d u = Vec3d::Zero();
+  blend(x, t, true, [&](double w, std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
+    const double* v = &u_[(((it * ny + iy) * nx + ix) * nz + iz) * 3];
+    u += w * Vec3d(v[0], v[1], v[2]);
+  });
   return u;
 }
 
 double LatticeField::dynamic_pressure(const Vec3d& x, double t) const {
   if (p_.empty()) return 0;
   const std::size_t ny = y_.size(), nx = x_.size(), nz = z_.size();
-  return blend(x, t, true, [&](std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
-    return p_[((it * ny + iy) * nx + ix) * nz + iz];
+  double p = 0;
+  blend(x, t, true, [&](double w, std::size_t it, std::size_t iy, std::size_t ix, std::size_t iz) {
+    p += w * p_[((it * ny + iy) * nx + ix) * nz + iz];
   });
+  return p;
 }
 
 // ---- spectra and irregular seas ----

@@ -44,6 +44,19 @@ def _simulation(case: dict, name: str):
     return gw.Simulation(copy.deepcopy(case), base_dir=str(_repo() / "cases"), name=name)
 
 
+def _run(sim, label: str, **run) -> tuple[float, str | None]:
+    """``sim.run(progress=False, **run)`` timed: (wall seconds, None), or with the message of the
+    RuntimeError an unstable run stops with (printed after ``label``), so the caller reports what
+    was reached."""
+    t0 = time.perf_counter()
+    try:
+        sim.run(progress=False, **run)
+        return time.perf_counter() - t0, None
+    except RuntimeError as e:
+        print(f"{label}: {e}", flush=True)
+        return time.perf_counter() - t0, str(e)
+
+
 def _figures(label: str, sim, wall: float, **errors) -> dict:
     steps = max(sim.steps, 1)
     n = np.asarray(sim.log["fluid_points"], float)
@@ -219,14 +232,7 @@ def lobovsky_resolutions(out: Path, dimensions: int, spacings, until: float = 0.
         case["resolution"]["spacing"] = spacing
         tag = f"lobovsky_{dimensions}d" + ("" if len(spacings) == 1 else f"_{1000 * spacing:g}mm")
         sim = _simulation(case, tag)
-        t0 = time.perf_counter()
-        stopped = None
-        try:
-            sim.run(until=until, output=out / tag, progress=False)
-        except RuntimeError as e:  # report what was reached
-            stopped = str(e)
-            print(f"Lobovsky {dimensions}D: {e}", flush=True)
-        wall = time.perf_counter() - t0
+        wall, stopped = _run(sim, f"Lobovsky {dimensions}D", until=until, output=out / tag)
         p = sim.probes
         t = p["time"]
         rec = {}
@@ -285,14 +291,7 @@ def cavity(out: Path, resolutions=(50, 100), until: float = 30.0) -> list:
         c = copy.deepcopy(case)
         c["resolution"]["spacing"] = 1.0 / n
         sim = _simulation(c, f"cavity_{n}")
-        t0 = time.perf_counter()
-        stopped = None
-        try:
-            sim.run(until=until, output=out / f"cavity_{n}", progress=False)
-        except RuntimeError as e:  # report how far it got; no profile from a collapsed cloud
-            stopped = str(e)
-            print(f"cavity {n}x{n}: {e}", flush=True)
-        wall = time.perf_counter() - t0
+        wall, stopped = _run(sim, f"cavity {n}x{n}", until=until, output=out / f"cavity_{n}")
         if stopped:
             records.append(_figures(f"cavity Re=400 {n}x{n}", sim, wall, stopped=stopped, time_reached_s=sim.time,
                                     rms_u=math.nan, rms_v=math.nan))
@@ -552,14 +551,7 @@ def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start
     case["end_time"] = until
     tag = f"lng_tank_{1000 * dx:g}mm"
     sim = _simulation(case, tag)
-    t0 = time.perf_counter()
-    stopped = None
-    try:
-        sim.run(until=until, output=out / tag, progress=False)
-    except RuntimeError as e:
-        stopped = str(e)
-        print(f"LNG tank: {e}", flush=True)
-    wall = time.perf_counter() - t0
+    wall, stopped = _run(sim, "LNG tank", until=until, output=out / tag)
     t, p = sim.probes["time"], sim.probes["tank.p0"]
     period = sim.motion_period()
     start = min(start, max(0.0, sim.time - period))
@@ -663,14 +655,7 @@ def sloshing_long_run(out: Path, spacing: float = 0.01, periods: int = 100) -> d
     case["end_time"] = periods * period
     tag = f"kishiev_long_run_{1000 * spacing:g}mm"
     sim = _simulation(case, tag)
-    t0 = time.perf_counter()
-    stopped = None
-    try:
-        sim.run(output=out / tag, progress=False)
-    except RuntimeError as e:
-        stopped = str(e)
-        print(f"long run: {e}", flush=True)
-    wall = time.perf_counter() - t0
+    wall, stopped = _run(sim, "long run", output=out / tag)
     p = sim.probes
     imp = impulse_per_period(p["time"], p["tank.p0"], period, 0.0)["impulses"]
     half = imp[len(imp) // 2:]
@@ -820,14 +805,7 @@ def floating_box(out: Path, spacing: float = 0.01, until: float = 10.0) -> dict:
         y.append(float(body.position[1]))
         angle.append(float(body.angle))
 
-    t0 = time.perf_counter()
-    stopped = None
-    try:
-        sim.run(until=until, output=out / tag, progress=False, callback=sample)
-    except RuntimeError as e:
-        stopped = str(e)
-        print(f"floating box: {e}", flush=True)
-    wall = time.perf_counter() - t0
+    wall, stopped = _run(sim, "floating box", until=until, output=out / tag, callback=sample)
     t, y, angle = np.asarray(t), np.asarray(y), np.asarray(angle)
     # the draft: the water level minus the bottom of the box (its centre minus half the height). The
     # box raises the level of the closed tank (width W) by B draft / W, and the fluid volume's drift
@@ -911,14 +889,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         c_fenton = math.nan
     tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm{tag_suffix}"
     sim = _simulation(case, tag)
-    t0 = time.perf_counter()
-    stopped = None
-    try:
-        sim.run(until=until, output=out / tag, progress=False)
-    except RuntimeError as e:
-        stopped = str(e)
-        print(f"wave tank: {e}", flush=True)
-    wall = time.perf_counter() - t0
+    wall, stopped = _run(sim, "wave tank", until=until, output=out / tag)
     p = sim.probes
     t = np.asarray(p["time"], float)
     xs = np.array([w[0] for w in case["wave_probes"]])

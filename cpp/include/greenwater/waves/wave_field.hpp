@@ -154,7 +154,7 @@ class LatticeField final : public WaveField {
   };
   static Bracket bracket(const std::vector<double>& nodes, double v);
   template <class F>
-  double blend(const Vec3d& x, double t, bool with_z, F&& value) const;
+  void blend(const Vec3d& x, double t, bool with_z, F&& add) const;
   std::vector<double> t_, x_, y_, z_, eta_, u_, p_;
   double time_scale_;
 };
