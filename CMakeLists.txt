@@ -46,6 +46,7 @@ add_library(greenwater_core STATIC
   cpp/src/solver/cleanup.cpp
   cpp/src/solver/fluid_solver.cpp
   cpp/src/solver/free_surface.cpp
+  cpp/src/solver/inflow.cpp
   cpp/src/solver/momentum.cpp
   cpp/src/solver/neighbours.cpp
   cpp/src/solver/point_order.cpp

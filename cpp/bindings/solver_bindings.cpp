@@ -155,6 +155,7 @@ void bind(py::module_& m, const std::string& suffix) {
                const auto v = t[1].cast<std::vector<double>>();
                for (int a = 0; a < Dim && a < static_cast<int>(v.size()); ++a) c.surface_velocity[a] = Real(v[a]);
                if (t.size() > 2) c.open = t[2].cast<bool>();
+               if (t.size() > 3) c.inlet = t[3].cast<bool>();
                w.push_back(c);
              }
              const auto iv = points_of<Dim, Real>(initial_velocity.attr("reshape")(1, Dim), "initial_velocity");
@@ -181,6 +182,7 @@ void bind(py::module_& m, const std::string& suffix) {
              d["solver_status"] = r.solver_status;
              d["singular"] = r.singular;
              d["removed"] = r.removed;
+             d["created"] = r.created;
              d["volume"] = r.volume;
              d["kinetic_energy"] = r.kinetic_energy;
              d["max_speed"] = r.max_speed;
@@ -195,6 +197,24 @@ void bind(py::module_& m, const std::string& suffix) {
       .def_property_readonly("steps", &S::steps)
       .def_property_readonly("fluid_size", &S::fluid_size)
       .def_property_readonly("total_removed", &S::total_removed)
+      .def_property_readonly("total_created", &S::total_created)
+      .def(
+          "add_inlet",
+          [](S& s, Index patch, const py::object& field, const std::vector<double>& origin) {
+            if (origin.size() != Dim) throw py::value_error("inlet: origin needs " + std::to_string(Dim) + " components");
+            Vec<Dim, double> o;
+            for (int a = 0; a < Dim; ++a) o[a] = origin[a];
+            std::shared_ptr<const waves::WaveField> f;
+            if (!field.is_none()) f = field.cast<std::shared_ptr<waves::WaveField>>();
+            return s.add_inlet(patch, std::move(f), o);
+          },
+          py::arg("patch"), py::arg("field"), py::arg("origin"),
+          "Feeds an inlet patch (index; its wall tuple's fourth entry True) from a _core.waves.WaveField (None: "
+          "still water) evaluated at x - origin (inlet.hpp, thesis §3.9.2)")
+      .def("inlet_lanes", [](const S& s, Index k) {
+            const auto& in = s.inlets().at(static_cast<std::size_t>(k));
+            return py::make_tuple(in.lanes.size(), in.created);
+          }, py::arg("inlet"), "(lanes, points made so far) of an inlet")
       .def_property_readonly("rest_density", &S::rest_density)
       .def_property_readonly("wall_weight", &S::wall_weight)
       .def(

@@ -21,6 +21,7 @@
 #include "../src/solver/cleanup.cpp"
 #include "../src/solver/fluid_solver.cpp"
 #include "../src/solver/free_surface.cpp"
+#include "../src/solver/inflow.cpp"
 #include "../src/solver/momentum.cpp"
 #include "../src/solver/neighbours.cpp"
 #include "../src/solver/point_order.cpp"

@@ -138,7 +138,7 @@ statistics.event_threshold         Pa: a probe's impact event is where its press
 output.checkpoint_interval         simulated seconds between checkpoints (checkpoint_NNNNN.npz in the
                                    results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
-waves                              the far field relaxation zones take as target (greenwater.waves):
+waves                              the far field relaxation zones and inlets take as target (greenwater.waves):
                                    theory "airy" | "stokes2" | "fenton" (height, period, depth; fenton:
                                    steep waves up to breaking, order [10] Fourier terms) | "irregular" (hs,
                                    tp, depth, spectrum "jonswap" | "pierson_moskowitz" ["jonswap"], gamma
@@ -147,7 +147,10 @@ waves                              the far field relaxation zones take as target
                                    level (required); origin: where the phase is counted from, a
                                    horizontal (d-1)-vector or, in 2D, a number [0]; direction and phase
                                    in degrees [0]; stretching "wheeler" | "none" [airy, irregular:
-                                   "wheeler"; stokes2: "none"]
+                                   "wheeler"; stokes2: "none"]; return_current: regular waves only, a
+                                   uniform current -M/d under the wave that returns its mean mass
+                                   transport M (as in a closed tank), so an inlet feeds no net volume
+                                   [false]
 relaxation_zones.NAME              a box in which the fluid velocity is blended with a target by (3.101):
                                    min, max (d-vectors); outer, the face where the target is imposed
                                    fully ("-x" | "+x" | "-y" | "+y" | "-z" | "+z"); target "waves" (the
@@ -167,10 +170,13 @@ wave_probes                        free-surface elevation along the vertical (la
 A patch (``patches.NAME``):
 
 =================  ============================================================================
-type               "solid" | "free_surface" | "open" (required); "open": an open boundary
+type               "solid" | "free_surface" | "open" | "inlet" (required); "open": an open boundary
                    (§3.9.3) fluid leaves through: the velocity constant across it, the pressure's
                    Neumann condition (2.30), points behind it removed; no points are created
-                   there (an inlet, not built, would)
+                   there. "inlet" (§3.9.2): a planar patch through which the waves section's far
+                   field flows in: its boundary points carry the far field's velocity and
+                   acceleration, points behind it are removed and fluid points are made where the
+                   far field enters below its surface (cpp/include/greenwater/solver/inlet.hpp)
 geometry           "polyline" (2D) | "triangle" (3D) | "quad" (3D) | "box" | "mesh" (3D) (required)
 points             polyline: >= 2 d-points; triangle: 3 points; quad: 4 points
 closed             polyline only [true when the first point equals the last]
@@ -267,7 +273,8 @@ CASE_DEFAULTS = {
               "added_mass": "auto", "loads": "surface"},
     "waves": {"theory": REQUIRED, "still_water_level": REQUIRED, "origin": None, "height": None, "period": None,
               "depth": None, "direction": 0.0, "phase": 0.0, "stretching": None, "hs": None, "tp": None,
-              "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10},
+              "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10,
+              "return_current": False},
     "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
@@ -614,6 +621,10 @@ class _Validator:
         case["probe_patches"] = owners  # the patch a probe is fixed to (it moves with its body), or None
         case["waves"] = self.waves(raw["waves"]) if "waves" in raw else None
         case["relaxation_zones"] = self.relaxation_zones(raw.get("relaxation_zones", {}), case["waves"])
+        for pname, patch in case["patches"].items():
+            if patch.get("type") == "inlet" and case["waves"] is None:
+                self.error(f"patches.{pname}.type", "an inlet imposes the far field of the waves section; add one "
+                                                    "(theory \"current\" for a steady inflow)")
         case["wave_probes"] = self.points("wave_probes", raw.get("wave_probes", [])) or []
         case["wave_probe_names"] = [f"w{i}" for i in range(len(case["wave_probes"]))]
         return case
@@ -637,6 +648,7 @@ class _Validator:
             "seed": lambda p, x: self.number(p, x, ge=0, integer=True),
             "velocity": self.vector,
             "order": lambda p, x: self.number(p, x, ge=2, le=50, integer=True),
+            "return_current": self.boolean,
         })
         theory = out.get("theory")
         if theory in WAVE_THEORIES:
@@ -648,6 +660,9 @@ class _Validator:
         if theory != "fenton" and "order" in given:
             self.error("waves.order", f"only used by theory \"fenton\" (the number of Fourier terms), not \"{theory}\"; "
                                       "remove it")
+        if theory in ("current", "irregular") and out.get("return_current"):
+            self.error("waves.return_current", f"only for regular waves (a period to average the mass transport over), "
+                                               f"not theory \"{theory}\"; remove it")
         if out.get("origin") is None:
             out["origin"] = [0.0] * (self.d - 1)
         return out
@@ -790,7 +805,7 @@ class _Validator:
     def patch(self, path, raw):
         every = tuple(CASE_DEFAULTS["patch"]) + tuple(f for fs in _GEOMETRY_FIELDS.values() for f in fs)
         raw = self.obj(path, raw, tuple(dict.fromkeys(every))) or {}
-        kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface", "open")) if "type" in raw else None
+        kind = self.choice(f"{path}.type", raw["type"], ("solid", "free_surface", "open", "inlet")) if "type" in raw else None
         geometry = self.choice(f"{path}.geometry", raw["geometry"], tuple(GEOMETRIES)) if "geometry" in raw else None
         for key in ("type", "geometry"):
             if key not in raw:
@@ -804,7 +819,7 @@ class _Validator:
         for key in raw:
             if geometry and key in every and key not in CASE_DEFAULTS["patch"] and key not in own:
                 self.error(f"{path}.{key}", f"not used by geometry {geometry!r}; remove it")
-        if kind in ("free_surface", "open"):
+        if kind in ("free_surface", "open", "inlet"):
             for key in ("wall", "wall_velocity", *MOTION_FIELDS, *FREE_FIELDS, "body", "centre_of_gravity", "frame"):
                 if key in raw:
                     what = "walls" if key.startswith("wall") else "motion"

@@ -77,7 +77,7 @@ def patch_arrays(spec: dict, dimensions: int):
 def build_patch(name: str, spec: dict, dimensions: int, dtype=np.float64):
     """The core patch of one validated case patch, placed by its ``rotate`` and ``translate``."""
     vertices, primitives = patch_arrays(spec, dimensions)
-    kind = "solid" if spec["type"] == "open" else spec["type"]  # an open boundary is a solid patch with its own condition
+    kind = "solid" if spec["type"] in ("open", "inlet") else spec["type"]  # solid patches with their own condition
     patch = _core_class("Patch", dimensions, dtype)(name, kind, vertices.astype(dtype), primitives)
     rotation = rotation_matrix(dimensions, spec.get("rotate"))
     translation = np.asarray(spec.get("translate") or np.zeros(dimensions), float)

@@ -32,7 +32,8 @@ from greenwater.settings import solver_settings
 KINDS = {0: "fluid", 1: "wall", 2: "free_slip_wall", 3: "inlet", 4: "open", 5: "free_surface"}
 
 _LOG_FIELDS = ("time", "dt", "dt_limit", "fluid_points", "boundary_points", "free_surface_points", "iterations", "residual",
-               "density_iterations", "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed")
+               "density_iterations", "solver_status", "volume", "kinetic_energy", "max_speed", "max_divergence", "removed",
+               "created")
 
 
 #: Largest lattice of the initial fill, in cells: a 1 m tank at 0.1 mm in 2D (1e8); beyond it the
@@ -146,7 +147,7 @@ class Simulation:
             hi = np.minimum(hi, c["domain"]["max"])
         # The lattice's cell faces line up with the lowest patch coordinate (a box tank's walls), and
         # the box spans a whole number of cells, so an L x H tank holds (L/Delta)(H/Delta) points.
-        wall_lo, _ = world_bounds(c, types=("solid", "open"))
+        wall_lo, _ = world_bounds(c, types=("solid", "open", "inlet"))
         lo = wall_lo - self.spacing * np.ceil((wall_lo - lo) / self.spacing + 2)
         hi = lo + np.ceil((hi - lo) / self.spacing + 2) * self.spacing
         _check_lattice(lo, hi, self.spacing, self.dtype)
@@ -171,9 +172,10 @@ class Simulation:
         #: layers, up to half a layer off a free surface between lattice faces (initial_fill.py)
         self.fill = {"volume_requested": float(region_volume), "volume_filled": len(points) * self.spacing ** d}
         self.initial_points = len(points)
-        solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches) if spec["type"] in ("solid", "open")]
+        solids = [(n, p) for (n, spec), p in zip(c["patches"].items(), patches)
+                  if spec["type"] in ("solid", "open", "inlet")]
         walls = [(c["patches"][n]["wall"] == "free_slip", list(c["patches"][n]["wall_velocity"] or [0.0] * d),
-                  c["patches"][n]["type"] == "open") for n, _ in solids]
+                  c["patches"][n]["type"] == "open", c["patches"][n]["type"] == "inlet") for n, _ in solids]
         cls = getattr(_core, f"FluidSolver{d}{'f' if self.dtype == np.float32 else 'd'}")
         # the prescribed bodies' laws, and their fastest wall point over the run for c_S "auto":
         # 20 U for a tank that holds the fluid and moves with it (the flow it drives reaches about
@@ -283,6 +285,16 @@ class Simulation:
                                          still_water_level=w.get("still_water_level"), origin=w.get("origin"))
             except ValueError as e:
                 raise CaseError([f"relaxation_zones.{zname}: {e}"]) from None
+        #: the inlets by patch name (§3.9.2): the far field they impose
+        self.inlets = {}
+        self._solid_index = solid_index
+        for pname, spec in c["patches"].items():
+            if spec["type"] == "inlet":
+                w = c["waves"]
+                try:
+                    self.add_inlet(pname, self.far_field, still_water_level=w["still_water_level"], origin=w["origin"])
+                except ValueError as e:
+                    raise CaseError([f"patches.{pname}: {e}"]) from None
         # the initial fill settled into the gaps at walls the lattice is not aligned with (fluid.settle)
         #: steps of settling before t = 0, and the largest offset of a near-wall point from Delta/2
         #: (spacings): 0 where every wall stands Delta/2 off the lattice
@@ -359,6 +371,31 @@ class Simulation:
         self.relaxation_zones[name] = {"min": lo.tolist(), "max": hi.tolist(), "outer": outer,
                                        "target": target if isinstance(target, str) else "waves",
                                        "weighting": weighting, "beta": float(beta), "rate": rate}
+
+    def add_inlet(self, patch: str, target=None, still_water_level: float | None = None, origin=None) -> None:
+        """Makes the patch ``patch`` (of type "inlet" in the case) an inlet (thesis §3.9.2) fed by
+        ``target``, a greenwater.waves wave or current (None: still water), evaluated at the case point
+        minus (origin, still_water_level) as a relaxation zone's target is: its boundary points carry
+        the far field's velocity and acceleration, and fluid points enter where the far field flows
+        in below its surface (cpp/include/greenwater/solver/inlet.hpp). Call it before the first step."""
+        d = self.dimensions
+        if patch not in self._solid_index or self.case["patches"][patch]["type"] != "inlet":
+            inlets = [n for n, p in self.case["patches"].items() if p["type"] == "inlet"]
+            raise ValueError(f"patch {patch!r} is not of type \"inlet\" (inlet patches: {inlets or 'none'})")
+        field, shift = None, [0.0] * d
+        if target is not None:
+            if not isinstance(target, waves.WaveField):
+                raise ValueError(f"target must be a greenwater.waves wave or current, or None, got {target!r}")
+            if still_water_level is None:
+                raise ValueError("a far field needs still_water_level (the case's vertical coordinate of the "
+                                 "still-water level)")
+            field = target._field
+            shift = [*(list(np.atleast_1d(origin).astype(float)) if origin is not None else [0.0] * (d - 1)),
+                     float(still_water_level)]
+            if len(shift) != d:
+                raise ValueError(f"origin must have {d - 1} horizontal coordinate(s)")
+        self._solver.add_inlet(self._solid_index[patch], field, shift)
+        self.inlets[patch] = target
 
     # ---- state ------------------------------------------------------------------------------------------
     @property
@@ -687,6 +724,7 @@ class Simulation:
             "volume_drift": float(vol[-1] / self.initial_volume - 1) if len(vol) else 0.0,
             "volume_drift_max": float(np.max(np.abs(vol / self.initial_volume - 1))) if len(vol) else 0.0,
             "points_removed": int(self._solver.total_removed),
+            "points_created": int(self._solver.total_created),
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
             "sound_speed": float(self.sound_speed),

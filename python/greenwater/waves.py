@@ -33,7 +33,8 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "wavenumber", "spectral_density", "WaveField", "from_case"]
+__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "Sum", "wavenumber", "spectral_density",
+           "mean_mass_flux", "with_return_current", "WaveField", "from_case"]
 
 _w = _core.waves
 STANDARD_GRAVITY = 9.80665
@@ -129,6 +130,66 @@ class WaveField:
         x, _, single = self._points(points)
         p = _positive("density", density, "kg/m^3") * self._field.dynamic_pressure(x, float(t))
         return p[0] if single else p
+
+    def __add__(self, other: "WaveField") -> "Sum":
+        """The two fields superposed (a wave on a current): ``Airy(...) + Current([0.2, 0])``."""
+        if not isinstance(other, WaveField):
+            return NotImplemented
+        return Sum(self, other)
+
+
+class Sum(WaveField):
+    """Fields superposed: elevations, velocities, accelerations and dynamic pressures add (a wave on a
+    current, or a wave and the return current of ``with_return_current``). ``parts``: the fields."""
+
+    def __init__(self, *fields: WaveField):
+        parts = []
+        for f in fields:
+            if not isinstance(f, WaveField):
+                raise ValueError(f"Sum: every part must be a greenwater.waves field, got {f!r}")
+            parts += f.parts if isinstance(f, Sum) else [f]
+        if not parts:
+            raise ValueError("Sum: give at least one field")
+        self.parts = parts
+        self.depth = min(p.depth for p in parts)
+        self._field = _w.Sum([p._field for p in parts])
+
+    def __repr__(self) -> str:
+        return " + ".join(repr(p) for p in self.parts)
+
+
+def mean_mass_flux(wave: WaveField, period: float, depth: float | None = None, direction: float = 0.0,
+                   samples: int = 64, levels: int = 400) -> float:
+    """The mean volume transport per unit width (m^2/s) of a periodic field through a vertical section
+    at the origin along ``direction`` (radians from +x): the integral of the velocity from the floor
+    to the surface, averaged over one period (for a regular wave of any theory the Stokes transport
+    of its crests, e.g. Airy's g H^2 / (8 c) to leading order)."""
+    period = _positive("mean_mass_flux: period", period, "s")
+    depth = _positive("mean_mass_flux: depth", depth if depth is not None else wave.depth, "m")
+    e = np.array([math.cos(direction), math.sin(direction), 0.0])
+    flux = 0.0
+    for t in (np.arange(samples) + 0.5) * period / samples:
+        eta = float(wave._field.elevation(np.zeros((1, 3)), float(t))[0])
+        # the midpoint rule on (-d, eta)
+        z = -depth + (np.arange(levels) + 0.5) * (depth + eta) / levels
+        x = np.column_stack([np.zeros(levels), np.zeros(levels), z])
+        flux += float(np.sum(wave._field.velocity(x, float(t)) @ e)) * (depth + eta) / levels
+    return flux / samples
+
+
+def with_return_current(wave: WaveField, period: float | None = None, depth: float | None = None,
+                        direction: float | None = None) -> Sum:
+    """The wave plus the uniform current -M / d along its direction that takes its mean mass transport
+    M (``mean_mass_flux``) back, as the return flow of a closed tank does: the far field an inlet
+    feeds no net volume from. Period, depth and direction default to the wave's own."""
+    period = period if period is not None else getattr(wave, "period", None)
+    direction = direction if direction is not None else getattr(wave, "direction", 0.0)
+    depth = depth if depth is not None else wave.depth
+    if period is None:
+        raise ValueError("with_return_current: the wave has no period; give one")
+    m = mean_mass_flux(wave, period, depth, direction)
+    u = -m / depth
+    return Sum(wave, Current([u * math.cos(direction), u * math.sin(direction), 0.0]))
 
 
 class _Periodic(WaveField):
@@ -419,11 +480,12 @@ def from_case(spec: dict, gravity: float = STANDARD_GRAVITY) -> WaveField:
         return Irregular(hs=spec["hs"], tp=spec["tp"], spectrum=spec["spectrum"], gamma=spec["gamma"],
                          components=spec["components"], seed=spec["seed"], **common)
     if theory == "fenton":
-        common.pop("stretching", None)
-        return Fenton(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]),
-                      order=spec["order"], **common)
-    cls = {"airy": Airy, "stokes2": Stokes2}[theory]
-    return cls(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]), **common)
+        wave = Fenton(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]),
+                      order=spec["order"], **{k: v for k, v in common.items() if k != "stretching"})
+    else:
+        cls = {"airy": Airy, "stokes2": Stokes2}[theory]
+        wave = cls(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]), **common)
+    return with_return_current(wave) if spec.get("return_current") else wave
 
 
 # ---- wavemakers (appendix H): Biesel's transfer functions -------------------------------------------

@@ -34,6 +34,11 @@ std::int64_t cell_key(const Vec<Dim, Real>& x, Real cell, int shift0 = 0, int sh
 /// projecting onto one vertex of a convex corner) are dropped, in index order (deterministic).
 /// Velocity of the boundary point (table 2.1): no-slip u_b = g; free-slip u_b = the parent's
 /// tangential velocity plus the wall's normal velocity.
+/// Open boundaries and inlets (steps 2-3, §3.9.2-3.9.3): every fluid point within 1.5 Delta of
+/// the patch gets a boundary point at x_i - max(Delta, r_i) n (r_i its distance, n into the fluid),
+/// so the row of points outside stays a spacing away when the fluid next to it is not held
+/// Delta/2 off the patch (projected points went missing once a row had left: the outflow's
+/// pressure then fell and the flow ran out); open: the parent's velocity and du/dt = 0 (2.30).
 template <int Dim, class Real, class B>
 void FluidSolver<Dim, Real, B>::generate_boundary_points() {
   using CP = ClosestPoint<Dim, Real>;
@@ -50,6 +55,19 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     auto& h = hits[p];
     h.assign(static_cast<std::size_t>(nf) * Dim, CP{});
+    if (walls_[p].crossable()) {
+      // an open boundary or inlet (§3.9.2-3.9.3): fluid points within 1.5 Delta of it, whatever
+      // their distance (the fluid is not held Delta/2 off it); one point each, placed below
+      closest_points(patches_[p], Span<const VecT>{cloud_.position.data(), nf}, Span<CP>{h.data(), nf},
+                     Real(1.5) * delta_);
+      for (Index i = 0; i < nf; ++i) {
+        CP& c = h[i];
+        if (!c.found()) continue;
+        c.point = cloud_.position[i] + std::max(delta_, c.distance) * c.normal;  // x_b = x_i - max(Delta, r) n_in
+        c.distance = std::max(delta_, c.distance);
+      }
+      continue;
+    }
     closest_points(patches_[p], Span<const VecT>{cloud_.position.data(), nf}, Span<CP>{h.data(), nf}, reach);
     std::vector<VecT> shifted(static_cast<std::size_t>(nf));
     std::vector<CP> more(static_cast<std::size_t>(nf));
@@ -121,10 +139,16 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
     cloud_.normal[k] = n;
     cloud_.parent[k] = bparent[b];
     cloud_.patch[k] = bpatch[b];
-    cloud_.kind[k] = w.open ? PointKind::open : w.free_slip ? PointKind::free_slip_wall : PointKind::wall;
-    if (w.open) {  // the velocity constant across an open boundary, its acceleration the parent's (2.30)
+    cloud_.kind[k] = w.inlet  ? PointKind::inlet
+                     : w.open ? PointKind::open
+                     : w.free_slip ? PointKind::free_slip_wall
+                                   : PointKind::wall;
+    if (w.crossable()) {  // an open boundary: the parent's velocity; an inlet's far field is set by prescribe_inflow  // the velocity constant across an open boundary, its acceleration the parent's (2.30)
       cloud_.velocity[k] = cloud_.velocity[bparent[b]];
-      cloud_.acceleration[k] = cloud_.acceleration[bparent[b]];
+      // the velocity steady across it (the thesis's du/dt = 0 in (2.30)): with the parent's
+      // acceleration instead, a current through a channel decelerated at the open end and the
+      // pressure that built there stopped the flow (docs/decisions/029-open-boundary.md)
+      cloud_.acceleration[k] = VecT::Zero();
       cloud_.pressure[k] = cloud_.pressure[bparent[b]];
       continue;
     }
@@ -149,7 +173,7 @@ void FluidSolver<Dim, Real, B>::enforce_walls(const std::vector<VecT>& before) {
   const Real clear = Real(settings_.wall_clearance) * delta_;
   const Real reach = Real(3) * delta_ + clear;
   for (std::size_t p = 0; p < patches_.size(); ++p) {
-    if (walls_[p].open) continue;  // fluid crosses an open boundary (remove_outside removes it behind)
+    if (walls_[p].crossable()) continue;  // fluid crosses an open boundary or inlet (remove_outside removes it behind)
     WallConstraintKernel<Dim, Real> k;
     k.patch = patches_[p].view();
     k.surface_velocity = walls_[p].surface_velocity;

@@ -147,6 +147,24 @@ void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
   a.scalar("dt_previous", dt_previous_);
   a.scalar("steps", steps_);
   a.scalar("removed_total", removed_total_);
+  std::vector<double> lanes;  // per inlet: its points made so far, then every lane's candidate offset
+  for (const auto& in : inlets_) {
+    lanes.push_back(double(in.created));
+    lanes.insert(lanes.end(), in.behind.begin(), in.behind.end());
+  }
+  a.vector("inlet_lanes", lanes);
+  if constexpr (std::is_same_v<Archive, StateReader>) {
+    std::size_t want = 0;
+    for (const auto& in : inlets_) want += 1 + in.behind.size();
+    if (lanes.size() != want)
+      throw StateReader::error("the state's inlets have " + std::to_string(lanes.size()) + " values; this solver's " +
+                               std::to_string(want));
+    std::size_t k = 0;
+    for (auto& in : inlets_) {
+      in.created = static_cast<Index>(lanes[k++]);
+      for (double& b : in.behind) b = lanes[k++];
+    }
+  }
   a.scalar("phase_times", phase_times_);
   std::vector<double> free_bodies = free_body_records();  // their motion and last load drive the next step
   a.vector("free_bodies", free_bodies);

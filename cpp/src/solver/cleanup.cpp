@@ -9,17 +9,21 @@ namespace gw {
 using detail::compact;
 
 /// Step 15 of §4.1: points outside the domain box, behind an open boundary (§3.9.3: on the side
-/// its normal points to, within 3 Delta of it), or with non-finite state, are removed.
+/// its normal points to, within 3 Delta of it) or more than Delta/2 behind an inlet (§3.9.2), or
+/// with non-finite state, are removed.
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::remove_outside() {
   std::vector<std::uint8_t> behind(static_cast<std::size_t>(n_fluid_), 0);
   for (std::size_t p = 0; p < patches_.size(); ++p) {
-    if (!walls_[p].open) continue;
+    if (!walls_[p].crossable()) continue;
     std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
     closest_points(patches_[p], Span<const VecT>{cloud_.position.data(), n_fluid_},
                    Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(3) * delta_);
+    // an inlet keeps the points within Delta/2 behind it: the points it makes start on its plane,
+    // and the volume conservation may push one back a little
+    const Real margin = walls_[p].inlet ? Real(0.5) * delta_ : Real(0);
     for (Index i = 0; i < n_fluid_; ++i)
-      if (c[static_cast<std::size_t>(i)].found() && c[static_cast<std::size_t>(i)].signed_distance > 0) behind[i] = 1;
+      if (c[static_cast<std::size_t>(i)].found() && c[static_cast<std::size_t>(i)].signed_distance > margin) behind[i] = 1;
   }
   std::vector<Index> keep;
   keep.reserve(static_cast<std::size_t>(n_fluid_));

@@ -51,6 +51,7 @@ const char* phase_name(Phase p) {
     case Phase::advection: return "advection";
     case Phase::pbd: return "pbd";
     case Phase::bodies: return "bodies";
+    case Phase::inflow: return "inflow";
     default: return "unknown";
   }
 }
@@ -109,7 +110,7 @@ FluidSolver<Dim, Real, B>::FluidSolver(SolverSettings s, std::vector<Patch<Dim, 
     for (const auto& q : c)
       if (q.found() && q.feature == Feature::interior) (q.signed_distance > 0 ? pos : neg)++;
     if (pos > neg) patch.flip();
-    const bool open = walls_[static_cast<std::size_t>(&patch - patches_.data())].open;
+    const bool open = walls_[static_cast<std::size_t>(&patch - patches_.data())].crossable();
     if (pos + neg == 0 && open && n_fluid_ > 0) {
       // an open boundary no fluid is near yet (the far end of a dry bed): the fluid is on its
       // negative side, as the closest fluid point at any distance says
@@ -172,6 +173,11 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
     prescribe_wall_motion(dt);  // the moving walls' g and dg/dt at t + dt
     timer.lap(Phase::bodies);
   }
+  if (!inlets_.empty()) {
+    timer.lap(Phase::pressure_setup);
+    prescribe_inflow(dt);  // step 2 of §4.1: the inlet points' far-field velocity and acceleration at t + dt
+    timer.lap(Phase::inflow);
+  }
   viscous_term();  // step 8
   pressure_sources(dt);  // step 9
   if (!relaxation_zones_.empty()) relax_sources();
@@ -198,6 +204,10 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
   enforce_walls(state_.position_start);  // the boundary points stay in the cloud until the next step, for output
   rep.removed = static_cast<int>(remove_outside());  // step 15
   timer.lap(Phase::pbd);
+  if (!inlets_.empty()) {
+    rep.created = static_cast<int>(create_inflow_points(dt));  // §3.9.2: the points that entered
+    timer.lap(Phase::inflow);
+  }
   finish_step(dt, rep);
   return rep;
 }

@@ -31,6 +31,9 @@ void FluidSolver<Dim, Real, B>::settle(int steps, const VecT& velocity) {
     bd.law = [rest](double) { return rest; };
     bd.free = nullptr;
   }
+  // the inlets held still (a null far field: no inflow, the boundary points at rest)
+  std::vector<Inlet<Dim>> inlets = inlets_;
+  for (auto& in : inlets_) in.field = nullptr;
   const double t0 = time_;
   for (int k = 0; k < steps; ++k) {
     step(std::numeric_limits<double>::infinity());
@@ -46,6 +49,7 @@ void FluidSolver<Dim, Real, B>::settle(int steps, const VecT& velocity) {
     bodies_[b].now = bodies_[b].next = held[b].now;
     bodies_[b].loads = held[b].loads;
   }
+  inlets_ = std::move(inlets);
   time_ = t0;
   steps_ = 0;
   dt_previous_ = 0;

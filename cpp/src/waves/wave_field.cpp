@@ -450,4 +450,41 @@ double Irregular::dynamic_pressure(const Vec3d& x, double t) const {
   return p;
 }
 
+// ---- Sum ----
+
+Sum::Sum(std::vector<std::shared_ptr<const WaveField>> fields) : fields_(std::move(fields)) {
+  for (const auto& f : fields_)
+    if (!f) throw std::invalid_argument("waves::Sum: a field is null");
+}
+
+double Sum::elevation(const Vec3d& x, double t) const {
+  double e = 0;
+  for (const auto& f : fields_) e += f->elevation(x, t);
+  return e;
+}
+
+Vec3d Sum::velocity(const Vec3d& x, double t) const {
+  Vec3d u = Vec3d::Zero();
+  for (const auto& f : fields_) u += f->velocity(x, t);
+  return u;
+}
+
+Vec3d Sum::acceleration(const Vec3d& x, double t) const {
+  Vec3d a = Vec3d::Zero();
+  for (const auto& f : fields_) a += f->acceleration(x, t);
+  return a;
+}
+
+double Sum::dynamic_pressure(const Vec3d& x, double t) const {
+  double p = 0;
+  for (const auto& f : fields_) p += f->dynamic_pressure(x, t);
+  return p;
+}
+
+double Sum::time_scale() const {
+  double s = 0;
+  for (const auto& f : fields_) s = std::max(s, f->time_scale());
+  return s > 0 ? s : 1.0;
+}
+
 }  // namespace gw::waves

@@ -23,6 +23,7 @@
 #include "greenwater/point_cloud.hpp"
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/body_motion.hpp"
+#include "greenwater/solver/inlet.hpp"
 #include "greenwater/solver/relaxation_zone.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
@@ -42,6 +43,10 @@ struct WallCondition {
   // reads n.grad p = rho n.(f - nu curl curl u - a), (2.30)), fluid points cross it freely and are
   // removed once behind it. Points are not created there: fluid that enters leaves a gap.
   bool open = false;
+  // An inlet (§3.9.2, inlet.hpp): crossed like an open boundary, its boundary points carry the far
+  // field's velocity and acceleration, and fluid points enter through it (add_inlet gives the field).
+  bool inlet = false;
+  bool crossable() const { return open || inlet; }
   Vec<Dim, Real> surface_velocity = Vec<Dim, Real>::Zero();  // tangential velocity of a fixed wall (a lid)
 };
 
@@ -64,6 +69,7 @@ struct StepReport {
   std::string solver_status;
   bool singular = false;  // no Dirichlet point anywhere: the all-Neumann problem of §5.2
   int removed = 0;        // points removed this step (left the domain or non-finite)
+  int created = 0;        // fluid points the inlets made this step
   double volume = 0;      // fluid volume (see FluidSolver::fluid_volume)
   double kinetic_energy = 0;
   double max_speed = 0;
@@ -73,7 +79,7 @@ struct StepReport {
 
 /// Phases of the step, in order.
 enum class Phase : int {
-  boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, bodies, count
+  boundary_points = 0, neighbours, free_surface, pressure_setup, krylov, momentum, advection, pbd, bodies, inflow, count
 };
 const char* phase_name(Phase p);
 
@@ -130,6 +136,8 @@ class FluidSolver {
   /// before), every fluid point gets `velocity` and the bodies their t = 0 state (settling.cpp).
   void settle(int steps, const VecT& velocity);
   Index total_removed() const { return removed_total_; }
+  /// Fluid points the inlets have made since the start.
+  Index total_created() const;
   /// Sum over fluid points of Delta^d rho_rest / rho_i (PBD density), free-surface points counted
   /// as Delta^d: the volume the points represent.
   double fluid_volume() const;
@@ -179,6 +187,14 @@ class FluidSolver {
   Index add_relaxation_zone(RelaxationZone<Dim> zone);
   const std::vector<RelaxationZone<Dim>>& relaxation_zones() const { return relaxation_zones_; }
 
+  // ---- inlets (inflow.cpp, thesis §3.9.2, inlet.hpp) ----
+  /// Feeds the inlet patch `patch` (a planar patch whose WallCondition has `inlet`) from `field`
+  /// (null: still water), evaluated at the case point minus `origin`; lays its lanes in phase with
+  /// the fluid points next to it. Returns the inlet's index; throws std::invalid_argument for a
+  /// patch that is not an inlet, already fed, moving or not planar.
+  Index add_inlet(Index patch, std::shared_ptr<const waves::WaveField> field, const Vec<Dim, double>& origin);
+  const std::vector<Inlet<Dim>>& inlets() const { return inlets_; }
+
   /// Accumulated wall seconds per phase since construction.
   const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
 
@@ -206,6 +222,8 @@ class FluidSolver {
   void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
   void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp
   Index remove_outside();                               // cleanup.cpp, step 15
+  void prescribe_inflow(Real dt);                       // inflow.cpp: the inlet points' u, du/dt at t + dt
+  Index create_inflow_points(Real dt);                  // inflow.cpp: fluid points entering through the inlets
   void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
   void integrate_body_loads();                          // bodies.cpp: force and moment on each body
   void correct_free_bodies(Real dt);                    // bodies.cpp: free bodies to t + dt with this step's load
@@ -246,6 +264,7 @@ class FluidSolver {
   void set_free_body_records(const std::vector<double>& r);
   std::vector<Body> bodies_;
   std::vector<RelaxationZone<Dim>> relaxation_zones_;
+  std::vector<Inlet<Dim>> inlets_;
   std::vector<Index> body_of_patch_;                       // -1: a fixed patch
   std::vector<BodyMotion<Dim, Real>> wall_motion_;          // per patch: the motion its boundary points get
   std::vector<RigidTransform<Dim, Real>> previous_pose_;    // per patch: its transform at the step's start

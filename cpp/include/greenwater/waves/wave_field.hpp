@@ -130,6 +130,22 @@ class UniformCurrent final : public WaveField {
   Vec3d u_;
 };
 
+/// Fields superposed: elevations, velocities, accelerations and dynamic pressures add (a wave on
+/// a current, or a wave with the uniform return current that takes its mean mass transport back).
+class Sum final : public WaveField {
+ public:
+  explicit Sum(std::vector<std::shared_ptr<const WaveField>> fields);
+  double elevation(const Vec3d& x, double t) const override;
+  Vec3d velocity(const Vec3d& x, double t) const override;
+  Vec3d acceleration(const Vec3d& x, double t) const override;
+  double dynamic_pressure(const Vec3d& x, double t) const override;
+  double time_scale() const override;
+  const std::vector<std::shared_ptr<const WaveField>>& fields() const { return fields_; }
+
+ private:
+  std::vector<std::shared_ptr<const WaveField>> fields_;
+};
+
 /// A far field given on a lattice: the elevation at horizontal nodes and times, the velocity and
 /// dynamic pressure at horizontal nodes, heights z and times, interpolated linearly in each (a
 /// potential-flow solver's output, or a function sampled in Python). Nodes along every axis

@@ -1,0 +1,40 @@
+// Inlet boundaries (thesis §3.9.2): a planar solid patch through which a far-field solution
+// (a wave, a current) flows into the domain. Its boundary points carry the far field's velocity
+// (the Dirichlet condition (2.26)) and acceleration (the pressure's Neumann row (2.30) then holds
+// the far field's pressure gradient; for a current or a wave's vertical section it is the zero
+// normal gradient of (2.28) plus the flow's own acceleration). Points that leave through it are
+// removed; new fluid points enter through it.
+//
+// Where points enter: the patch is covered by lanes, one per lattice site of spacing Delta on its
+// plane, in phase with the fluid points next to it at the start. Each lane holds its next
+// candidate point, s behind the plane (0 < s <= Delta); the candidate moves with the far field's
+// normal velocity, and once it has crossed the plane it becomes a fluid point (if it lies below
+// the far field's surface and no fluid point is within Delta / 2 of it) and the lane's next
+// candidate starts Delta behind it. The volume the new points hold is evened out by the
+// position-based volume conservation (§3.8.3), as the thesis does. In outflow the candidate
+// falls back to at most Delta behind the plane (the fluid that leaves is discarded).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "greenwater/types.hpp"
+
+namespace gw::waves {
+class WaveField;
+}
+
+namespace gw {
+
+template <int Dim>
+struct Inlet {
+  Index patch = -1;                                // the solid patch (index into the solver's list)
+  std::shared_ptr<const waves::WaveField> field;   // the far field; null: still water (u = 0, eta = 0)
+  Vec<Dim, double> field_origin = Vec<Dim, double>::Zero();  // the case point that is the field's origin
+  Vec<Dim, double> normal = Vec<Dim, double>::Zero();        // the plane's normal into the fluid
+  std::vector<Vec<Dim, double>> lanes;             // lattice sites on the plane
+  std::vector<double> behind;                      // per lane: how far behind the plane its candidate is
+  Index created = 0;                               // fluid points made so far
+};
+
+}  // namespace gw

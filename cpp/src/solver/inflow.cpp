@@ -1,0 +1,213 @@
+// Inlets (thesis §3.9.2, inlet.hpp): the far field's velocity and acceleration on the inlet's
+// boundary points (step 2 of §4.1), and the fluid points that enter through it. The far field is
+// a host function (a wave), so this phase runs on the host.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "greenwater/solver/fluid_solver.hpp"
+#include "greenwater/waves/wave_field.hpp"
+#include "../instantiation_backend.hpp"
+
+namespace gw {
+
+namespace {
+
+/// The field's (x, y, z) vector as a Dim-vector of the case (2D: (x, z)).
+template <int Dim, class Real>
+Vec<Dim, Real> far_field_vector(const waves::Vec3d& v) {
+  if constexpr (Dim == 2) return Vec<Dim, Real>(Real(v[0]), Real(v[2]));
+  else return Vec<Dim, Real>(Real(v[0]), Real(v[1]), Real(v[2]));
+}
+
+/// Unit vectors spanning the plane normal to n.
+template <int Dim>
+std::vector<Vec<Dim, double>> inlet_tangents(const Vec<Dim, double>& n) {
+  if constexpr (Dim == 2) {
+    return {Vec<2, double>(-n[1], n[0])};
+  } else {
+    Vec<3, double> e = Vec<3, double>::Zero();
+    int a = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(n[k]) < std::abs(n[a])) a = k;
+    e[a] = 1;
+    const Vec<3, double> t1 = n.cross(e).normalized();
+    return {t1, n.cross(t1)};
+  }
+}
+
+}  // namespace
+
+template <int Dim, class Real, class B>
+Index FluidSolver<Dim, Real, B>::add_inlet(Index patch, std::shared_ptr<const waves::WaveField> field,
+                                           const Vec<Dim, double>& origin) {
+  const std::string what = "inlet on patch " + std::to_string(patch) + ": ";
+  if (patch < 0 || patch >= static_cast<Index>(patches_.size())) throw std::invalid_argument(what + "no such patch");
+  const auto p = static_cast<std::size_t>(patch);
+  if (!walls_[p].inlet) throw std::invalid_argument(what + "the patch is not of type inlet");
+  for (const auto& in : inlets_)
+    if (in.patch == patch) throw std::invalid_argument(what + "the patch already has a far field");
+  if (!body_of_patch_.empty() && body_of_patch_[p] >= 0) throw std::invalid_argument(what + "an inlet cannot move");
+  const Patch<Dim, Real>& pt = patches_[p];
+  // the plane: every face normal the same (the normals point out of the fluid)
+  const Vec<Dim, double> nout = pt.face_normals().at(0).template cast<double>();
+  for (const auto& fn : pt.face_normals())
+    if ((fn.template cast<double>() - nout).norm() > 1e-6)
+      throw std::invalid_argument(what + "the patch must be planar (a straight polyline in 2D, a flat quad or triangles in one plane in 3D)");
+  std::vector<Vec<Dim, double>> world;
+  for (const auto& v : pt.vertices()) world.push_back(pt.transform().to_world(v).template cast<double>());
+  const Vec<Dim, double> plane = world[0];
+  Inlet<Dim> in;
+  in.patch = patch;
+  in.field = std::move(field);
+  in.field_origin = origin;
+  in.normal = -nout;
+  // the lattice's phase: the fluid point nearest the plane, when one is within 1.5 Delta
+  const double d = double(delta_);
+  std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
+  closest_points(pt, Span<const VecT>{cloud_.position.data(), n_fluid_}, Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_},
+                 Real(1.5) * delta_);
+  Index nearest = -1;
+  for (Index i = 0; i < n_fluid_; ++i)
+    if (c[static_cast<std::size_t>(i)].found() && (nearest < 0 || c[static_cast<std::size_t>(i)].distance < c[static_cast<std::size_t>(nearest)].distance))
+      nearest = i;
+  const auto ts = inlet_tangents<Dim>(nout);
+  Vec<Dim, double> r0 = plane;
+  double first = 0.5 * d;  // how far behind the plane the lanes' first candidates are
+  if (nearest >= 0) {
+    const Vec<Dim, double> x = cloud_.position[nearest].template cast<double>();
+    const double inside = (x - plane).dot(in.normal);
+    r0 = x - inside * in.normal;
+    first = std::min(d, std::max(1e-3 * d, d - inside));
+  } else {
+    for (const auto& t : ts) r0 += 0.5 * d * t;
+  }
+  // lattice sites r0 + sum_k i_k Delta t_k on the patch
+  std::array<double, 2> lo{0, 0}, hi{0, 0};
+  for (std::size_t k = 0; k < ts.size(); ++k) {
+    lo[k] = hi[k] = (world[0] - r0).dot(ts[k]);
+    for (const auto& w : world) lo[k] = std::min(lo[k], (w - r0).dot(ts[k])), hi[k] = std::max(hi[k], (w - r0).dot(ts[k]));
+  }
+  const long i0 = long(std::ceil(lo[0] / d - 1e-9)), i1 = long(std::floor(hi[0] / d + 1e-9));
+  const long j0 = Dim == 3 ? long(std::ceil(lo[1] / d - 1e-9)) : 0, j1 = Dim == 3 ? long(std::floor(hi[1] / d + 1e-9)) : 0;
+  for (long i = i0; i <= i1; ++i)
+    for (long j = j0; j <= j1; ++j) {
+      Vec<Dim, double> q = r0 + double(i) * d * ts[0];
+      if constexpr (Dim == 3) q += double(j) * d * ts[1];
+      if (double(closest_point(pt, VecT(q.template cast<Real>())).distance) > 1e-3 * d) continue;  // off the patch
+      in.lanes.push_back(q);
+      in.behind.push_back(first);
+    }
+  if (in.lanes.empty()) throw std::invalid_argument(what + "the patch is smaller than one spacing");
+  inlets_.push_back(std::move(in));
+  return static_cast<Index>(inlets_.size()) - 1;
+}
+
+/// Step 2 of §4.1 once dt is known: every inlet boundary point gets the far field's velocity (the
+/// Dirichlet condition (2.26)) and acceleration (in the Neumann row (2.30)) at t + dt.
+template <int Dim, class Real, class B>
+void FluidSolver<Dim, Real, B>::prescribe_inflow(Real dt) {
+  const double t = time_ + double(dt);
+  std::vector<const Inlet<Dim>*> of_patch(patches_.size(), nullptr);
+  for (const auto& in : inlets_) of_patch[static_cast<std::size_t>(in.patch)] = &in;
+  for (Index k = n_fluid_; k < cloud_.size(); ++k) {
+    if (cloud_.kind[k] != PointKind::inlet) continue;
+    const Inlet<Dim>* in = of_patch[static_cast<std::size_t>(cloud_.patch[k])];
+    cloud_.velocity[k] = cloud_.acceleration[k] = VecT::Zero();
+    if (!in || !in->field) continue;
+    const waves::Vec3d x = waves::at_point<Dim>(cloud_.position[k].template cast<double>() - in->field_origin);
+    cloud_.velocity[k] = far_field_vector<Dim, Real>(in->field->velocity(x, t));
+    cloud_.acceleration[k] = far_field_vector<Dim, Real>(in->field->acceleration(x, t));
+  }
+}
+
+/// After the step's advection and clean-up: each lane's candidate moves with the far field's
+/// normal velocity at its place and the step's midpoint; one that crossed the plane becomes a
+/// fluid point with the far field's velocity, acceleration and pressure at t + dt when it lies
+/// below the far field's surface (its cell's centre under eta) and no fluid point is within
+/// Delta / 2. The new points are appended to the fluid points.
+template <int Dim, class Real, class B>
+Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
+  const double t = time_ + double(dt), tm = time_ + 0.5 * double(dt);
+  const double d = double(delta_), rho = settings_.density, g = double(gravity_.norm());
+  std::vector<VecT> x_new, u_new, a_new;
+  std::vector<Real> p_new;
+  for (auto& in : inlets_) {
+    const Patch<Dim, Real>& pt = patches_[static_cast<std::size_t>(in.patch)];
+    // the fluid points next to the plane, to keep new points off them
+    std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
+    closest_points(pt, Span<const VecT>{cloud_.position.data(), n_fluid_},
+                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(2) * delta_);
+    std::vector<Vec<Dim, double>> near;
+    for (Index i = 0; i < n_fluid_; ++i)
+      if (c[static_cast<std::size_t>(i)].found()) near.push_back(cloud_.position[i].template cast<double>());
+    const std::size_t own = x_new.size();
+    for (std::size_t l = 0; l < in.lanes.size(); ++l) {
+      double& s = in.behind[l];
+      auto at = [&](double behind) { return Vec<Dim, double>(in.lanes[l] - behind * in.normal); };
+      auto local = [&](const Vec<Dim, double>& x) { return waves::at_point<Dim>(x - in.field_origin); };
+      const double un = in.field ? far_field_vector<Dim, double>(in.field->velocity(local(at(s)), tm)).dot(in.normal) : 0.0;
+      s -= un * double(dt);
+      for (int guard = 0; s <= 0 && guard < 8; ++guard) {
+        const Vec<Dim, double> x = at(s);
+        const double eta = in.field ? in.field->elevation(local(x), t) : 0.0;
+        bool free = x[Dim - 1] - in.field_origin[Dim - 1] < eta;
+        for (const auto& y : near) free &= (y - x).squaredNorm() >= 0.25 * d * d;
+        for (std::size_t k = own; k < x_new.size() && free; ++k) free &= (x_new[k].template cast<double>() - x).squaredNorm() >= 0.25 * d * d;
+        if (free) {
+          const waves::Vec3d xl = local(x);
+          x_new.push_back(x.template cast<Real>());
+          u_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->velocity(xl, t)) : VecT::Zero());
+          a_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->acceleration(xl, t)) : VecT::Zero());
+          const double dyn = in.field ? in.field->dynamic_pressure(xl, t) : 0.0;  // p / rho + g z
+          p_new.push_back(Real(std::max(0.0, rho * (dyn - g * xl[2]))));
+          ++in.created;
+        }
+        s += d;
+      }
+      s = std::min(s, d);  // in outflow the candidate stays at most Delta behind
+    }
+  }
+  const Index added = static_cast<Index>(x_new.size());
+  if (added == 0) return 0;
+  // the new points go after the fluid points, before this step's boundary points (kept for output)
+  const auto at = static_cast<std::ptrdiff_t>(n_fluid_);
+  auto insert = [&](auto& v, const auto& values) { v.insert(v.begin() + at, values.begin(), values.end()); };
+  insert(cloud_.position, x_new);
+  insert(cloud_.velocity, u_new);
+  insert(cloud_.acceleration, a_new);
+  insert(cloud_.acceleration_previous, a_new);
+  insert(cloud_.pressure, p_new);
+  insert(cloud_.kind, std::vector<PointKind>(x_new.size(), PointKind::fluid));
+  insert(cloud_.patch, std::vector<Index>(x_new.size(), -1));
+  insert(cloud_.normal, std::vector<VecT>(x_new.size(), VecT::Zero()));
+  insert(cloud_.parent, std::vector<Index>(x_new.size(), -1));
+  velocity_previous_.insert(velocity_previous_.end(), u_new.begin(), u_new.end());
+  density_.insert(density_.end(), x_new.size(), rest_density_);
+  free_surface_.insert(free_surface_.end(), x_new.size(), std::uint8_t(0));
+  free_surface_normal_.insert(free_surface_normal_.end(), x_new.size(), VecT::Zero());
+  n_fluid_ += added;
+  return added;
+}
+
+template <int Dim, class Real, class B>
+Index FluidSolver<Dim, Real, B>::total_created() const {
+  Index n = 0;
+  for (const auto& in : inlets_) n += in.created;
+  return n;
+}
+
+#define GW_INSTANTIATE(D, R)                                                                                   \
+  template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::add_inlet(Index, std::shared_ptr<const waves::WaveField>, \
+                                                                         const Vec<D, double>&);                 \
+  template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::prescribe_inflow(R);                               \
+  template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::create_inflow_points(R);                          \
+  template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::total_created() const;
+#include "greenwater/instantiations.inc"
+#undef GW_INSTANTIATE
+
+}  // namespace gw
