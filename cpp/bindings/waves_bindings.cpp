@@ -117,6 +117,12 @@ void bind_waves(py::module_& parent) {
   py::class_<waves::UniformCurrent, WaveField, std::shared_ptr<waves::UniformCurrent>>(m, "UniformCurrent")
       .def(py::init([](double u, double v, double w) { return std::make_shared<waves::UniformCurrent>(Vec3d(u, v, w)); }),
            py::arg("u"), py::arg("v"), py::arg("w"));
+  py::class_<waves::Ramp, WaveField, std::shared_ptr<waves::Ramp>>(m, "Ramp")
+      .def(py::init([](const std::shared_ptr<WaveField>& field, double duration) {
+             return std::make_shared<waves::Ramp>(field, duration);
+           }),
+           py::arg("field"), py::arg("duration"))
+      .def("factor", &waves::Ramp::factor, py::arg("t"));
   py::class_<waves::Sum, WaveField, std::shared_ptr<waves::Sum>>(m, "Sum")
       .def(py::init([](const std::vector<std::shared_ptr<WaveField>>& fields) {
              return std::make_shared<waves::Sum>(std::vector<std::shared_ptr<const WaveField>>(fields.begin(), fields.end()));

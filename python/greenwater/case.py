@@ -150,7 +150,8 @@ waves                              the far field relaxation zones and inlets tak
                                    "wheeler"; stokes2: "none"]; return_current: regular waves only, a
                                    uniform current -M/d under the wave that returns its mean mass
                                    transport M (as in a closed tank), so an inlet feeds no net volume
-                                   [false]
+                                   [false]; ramp: seconds over which the far field grows from rest by a
+                                   half-cosine (a wave switched on at once jolts still water) [0]
 relaxation_zones.NAME              a box in which the fluid velocity is blended with a target by (3.101):
                                    min, max (d-vectors); outer, the face where the target is imposed
                                    fully ("-x" | "+x" | "-y" | "+y" | "-z" | "+z"); target "waves" (the
@@ -274,7 +275,7 @@ CASE_DEFAULTS = {
     "waves": {"theory": REQUIRED, "still_water_level": REQUIRED, "origin": None, "height": None, "period": None,
               "depth": None, "direction": 0.0, "phase": 0.0, "stretching": None, "hs": None, "tp": None,
               "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10,
-              "return_current": False},
+              "return_current": False, "ramp": 0.0},
     "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
@@ -649,6 +650,7 @@ class _Validator:
             "velocity": self.vector,
             "order": lambda p, x: self.number(p, x, ge=2, le=50, integer=True),
             "return_current": self.boolean,
+            "ramp": lambda p, x: self.number(p, x, ge=0, unit="s"),
         })
         theory = out.get("theory")
         if theory in WAVE_THEORIES:

@@ -33,7 +33,7 @@ import numpy as np
 
 from greenwater import _core
 
-__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "Sum", "wavenumber", "spectral_density",
+__all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "Sum", "Ramped", "wavenumber", "spectral_density",
            "mean_mass_flux", "with_return_current", "WaveField", "from_case"]
 
 _w = _core.waves
@@ -156,6 +156,33 @@ class Sum(WaveField):
 
     def __repr__(self) -> str:
         return " + ".join(repr(p) for p in self.parts)
+
+
+class Ramped(WaveField):
+    """A field grown in from rest over ``duration`` seconds by a half-cosine, (1 - cos(pi t / duration)) / 2:
+    elevation, velocity and dynamic pressure scaled by it (the acceleration gets the ramp's rate
+    times the velocity too). A far field switched on at full strength at t = 0 would jolt still water.
+    ``field``: the field ramped; its attributes (height, period, ...) are read through."""
+
+    def __init__(self, field: WaveField, duration: float):
+        if not isinstance(field, WaveField):
+            raise ValueError(f"Ramped: field must be a greenwater.waves field, got {field!r}")
+        self.field = field
+        self.duration = _positive("Ramped: duration", duration, "s", allow_zero=True)
+        self.depth = field.depth
+        self._field = _w.Ramp(field._field, self.duration)
+
+    def factor(self, t: float) -> float:
+        """The ramp's factor at time t."""
+        return float(self._field.factor(float(t)))
+
+    def __getattr__(self, name):
+        if name.startswith("_") or name == "field":
+            raise AttributeError(name)
+        return getattr(self.field, name)
+
+    def __repr__(self) -> str:
+        return f"Ramped({self.field!r}, duration={self.duration:g})"
 
 
 def mean_mass_flux(wave: WaveField, period: float, depth: float | None = None, direction: float = 0.0,
@@ -469,23 +496,26 @@ class Irregular(WaveField):
 
 
 def from_case(spec: dict, gravity: float = STANDARD_GRAVITY) -> WaveField:
-    """The wave of a validated case's ``waves`` section (greenwater.case; angles there in degrees)."""
+    """The wave of a validated case's ``waves`` section (greenwater.case; angles there in degrees), with
+    its return current and ramp when the section asks for them."""
     theory = spec["theory"]
-    if theory == "current":
-        return Current(spec["velocity"])
-    common = {"depth": spec["depth"], "direction": math.radians(spec["direction"]), "gravity": gravity}
-    if spec["stretching"] is not None:
+    common = {"depth": spec.get("depth"), "direction": math.radians(spec.get("direction") or 0.0), "gravity": gravity}
+    if spec.get("stretching") is not None:
         common["stretching"] = spec["stretching"]
-    if theory == "irregular":
-        return Irregular(hs=spec["hs"], tp=spec["tp"], spectrum=spec["spectrum"], gamma=spec["gamma"],
+    if theory == "current":
+        wave = Current(spec["velocity"])
+    elif theory == "irregular":
+        wave = Irregular(hs=spec["hs"], tp=spec["tp"], spectrum=spec["spectrum"], gamma=spec["gamma"],
                          components=spec["components"], seed=spec["seed"], **common)
-    if theory == "fenton":
+    elif theory == "fenton":
         wave = Fenton(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]),
                       order=spec["order"], **{k: v for k, v in common.items() if k != "stretching"})
     else:
         cls = {"airy": Airy, "stokes2": Stokes2}[theory]
         wave = cls(height=spec["height"], period=spec["period"], phase=math.radians(spec["phase"]), **common)
-    return with_return_current(wave) if spec.get("return_current") else wave
+    if spec.get("return_current"):
+        wave = with_return_current(wave)
+    return Ramped(wave, spec["ramp"]) if spec.get("ramp") else wave
 
 
 # ---- wavemakers (appendix H): Biesel's transfer functions -------------------------------------------

@@ -56,14 +56,14 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
     auto& h = hits[p];
     h.assign(static_cast<std::size_t>(nf) * Dim, CP{});
     if (walls_[p].crossable()) {
-      // an open boundary or inlet (§3.9.2-3.9.3): fluid points within 1.5 Delta of it, whatever
-      // their distance (the fluid is not held Delta/2 off it); one point each, placed below
+      // an open boundary or inlet (§3.9.2-3.9.3): the fluid is not held Delta/2 off it, so every
+      // point within 1.5 Delta gets one at x_i - max(Delta, r) n_in (the nearest row's kept, below)
       closest_points(patches_[p], Span<const VecT>{cloud_.position.data(), nf}, Span<CP>{h.data(), nf},
                      Real(1.5) * delta_);
       for (Index i = 0; i < nf; ++i) {
         CP& c = h[i];
         if (!c.found()) continue;
-        c.point = cloud_.position[i] + std::max(delta_, c.distance) * c.normal;  // x_b = x_i - max(Delta, r) n_in
+        c.point = cloud_.position[i] + std::max(delta_, c.distance) * c.normal;
         c.distance = std::max(delta_, c.distance);
       }
       continue;
@@ -100,19 +100,33 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
   std::unordered_map<std::int64_t, std::vector<Index>> grid;  // accepted boundary points by cell of size `merge`
   std::vector<VecT> bx, bn;
   std::vector<Index> bparent, bpatch;
-  for (Index i = 0; i < nf; ++i) {
+  // the open boundaries' and inlets' points first, from the nearest row on: another row's that
+  // falls within 0.75 Delta of one (the next row's, on the plane) is dropped
+  std::vector<std::pair<Real, std::int64_t>> crossing;
+  for (std::size_t p = 0; p < patches_.size(); ++p)
+    if (walls_[p].crossable())
+      for (Index i = 0; i < nf; ++i)
+        if (hits[p][static_cast<std::size_t>(i)].found())
+          crossing.push_back({hits[p][static_cast<std::size_t>(i)].distance, std::int64_t(p) * nf + i});
+  std::sort(crossing.begin(), crossing.end());
+  std::vector<std::pair<std::size_t, Index>> visits;  // (patch, point) in acceptance order
+  for (const auto& c : crossing) visits.push_back({std::size_t(c.second / nf), Index(c.second % nf)});
+  for (Index i = 0; i < nf; ++i)
     for (std::size_t p = 0; p < patches_.size(); ++p)
+      if (!walls_[p].crossable()) visits.push_back({p, i});
+  for (const auto& [p, i] : visits) {
       for (int k = 0; k < Dim; ++k) {
       const CP& c = hits[p][static_cast<std::size_t>(k * nf + i)];
       // a point (almost) on the wall gives no usable one-sided difference (3.58): no projection
       if (!c.found() || c.distance < Real(0.05) * delta_) continue;
+      const Real apart = walls_[p].crossable() ? Real(0.75) * delta_ : merge;
       bool near = false;
       for (int o = 0; o < (Dim == 2 ? 9 : 27) && !near; ++o) {
         const int s0 = o % 3 - 1, s1 = (o / 3) % 3 - 1, s2 = Dim == 3 ? o / 9 - 1 : 0;
         auto it = grid.find(cell_key<Dim, Real>(c.point, merge, s0, s1, s2));
         if (it == grid.end()) continue;
         for (Index b : it->second)
-          if ((bx[static_cast<std::size_t>(b)] - c.point).norm() < merge) {
+          if ((bx[static_cast<std::size_t>(b)] - c.point).norm() < apart) {
             near = true;
             break;
           }

@@ -17,7 +17,13 @@ void FluidSolver<Dim, Real, B>::conserve_volume(Real dt) {
   const Index nf = n_fluid_;
   const NeighbourView nb = state_.operators->neighbours_view();
   std::vector<VecT> fluid(cloud_.position.begin(), cloud_.position.begin() + nf);
-  std::vector<VecT> walls(cloud_.position.begin() + nf, cloud_.position.end());
+  // The points outside open boundaries and inlets stand for the fluid beyond, not a wall: they
+  // are left out of the density, and the points next to them take the one-sided constraint, as
+  // near a free surface (with wall weights a still tank's corner at an open end crept at mm/s)
+  std::vector<VecT> walls;
+  walls.reserve(static_cast<std::size_t>(cloud_.size() - nf));
+  for (Index k = nf; k < cloud_.size(); ++k)
+    if (cloud_.kind[k] != PointKind::open && cloud_.kind[k] != PointKind::inlet) walls.push_back(cloud_.position[k]);
   PbdSettings<Dim, Real> ps;
   ps.radius = Real(st.pbd_radius) * delta_;
   ps.spacing = delta_;
@@ -30,6 +36,16 @@ void FluidSolver<Dim, Real, B>::conserve_volume(Real dt) {
   std::vector<std::uint8_t> two_sided(static_cast<std::size_t>(nf), 0);
   if (st.pbd_two_sided)
     parallel_for(B{}, nf, PbdTwoSidedKernel{nb, nf, free_surface_.data(), cloud_.parent.data(), two_sided.data()});
+  for (Index k = nf; k < cloud_.size(); ++k)
+    if (cloud_.kind[k] == PointKind::open || cloud_.kind[k] == PointKind::inlet) {
+      const Index i = cloud_.parent[k];
+      if (i >= 0 && i < nf) {
+        two_sided[static_cast<std::size_t>(i)] = 0;
+        for_each_neighbour_index(nb, i, [&](Index, Index j) {
+          if (j < nf) two_sided[static_cast<std::size_t>(j)] = 0;
+        });
+      }
+    }
   ps.two_sided = two_sided.data();
   std::vector<VecT> advected(fluid);
   density_ = pbd_correct<Dim, Real, B>(fluid, walls, ps);

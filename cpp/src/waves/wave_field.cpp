@@ -450,6 +450,25 @@ double Irregular::dynamic_pressure(const Vec3d& x, double t) const {
   return p;
 }
 
+// ---- Ramp ----
+
+Ramp::Ramp(std::shared_ptr<const WaveField> field, double duration) : field_(std::move(field)), duration_(duration) {
+  require(field_ != nullptr, "waves::Ramp: the field is null");
+  require(duration >= 0 && std::isfinite(duration), "waves::Ramp: the duration must be >= 0 s");
+}
+
+double Ramp::factor(double t) const {
+  if (t >= duration_) return 1.0;
+  if (t <= 0) return 0.0;
+  return 0.5 * (1.0 - std::cos(pi * t / duration_));
+}
+
+Vec3d Ramp::acceleration(const Vec3d& x, double t) const {
+  const double r = factor(t);
+  const double dr = t > 0 && t < duration_ ? 0.5 * pi / duration_ * std::sin(pi * t / duration_) : 0.0;
+  return r * field_->acceleration(x, t) + dr * field_->velocity(x, t);
+}
+
 // ---- Sum ----
 
 Sum::Sum(std::vector<std::shared_ptr<const WaveField>> fields) : fields_(std::move(fields)) {

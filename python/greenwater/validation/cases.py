@@ -875,8 +875,15 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         case = _merge(json.load(f), overrides)
     case["resolution"]["spacing"] = spacing
     case["end_time"] = until
-    wm = next(p["wavemaker"] for p in case["patches"].values() if "wavemaker" in p)
+    wm = next((p["wavemaker"] for p in case["patches"].values() if "wavemaker" in p), None)
+    if wm is None:  # an inlet and a generating relaxation zone: the target is the waves section's
+        w = case["waves"]
+        wm = {"type": "inlet", "height": w["height"], "period": w["period"], "depth": w["depth"],
+              "ramp": w.get("ramp", 0.0) / w["period"]}
     H, T, depth = wm["height"], wm["period"], wm["depth"]
+    # the two wavelengths measured start past the generating zone, or two depths from a wavemaker
+    gen = case.get("relaxation_zones", {}).get("generator")
+    x_from = gen["max"][0] if gen else 2.0
     theory = waves.Stokes2(height=H, period=T, depth=depth)
     lam, c = theory.wavelength, theory.phase_speed
     kd = theory.wavenumber * depth
@@ -907,7 +914,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         crest_trough.append(wave_height(t, e, start=start, end=start + periods * T, period=T) if periods >= 2
                             else math.nan)
     heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
-    span = (xs >= 2.0) & (xs <= 2.0 + 2 * lam) & np.isfinite(heights)
+    span = (xs >= x_from) & (xs <= x_from + 2 * lam) & np.isfinite(heights)
     dev = heights[span] / H - 1
     # phase speed: the first harmonic's phase along the span's probes, over the last six periods
     first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
@@ -938,8 +945,10 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     ax.plot(xs[order], heights[order] / H, "o-", ms=3, label=f"greenwater Δ = {1000 * spacing:g} mm (first harmonic)")
     ax.plot(xs[order], crest_trough[order] / H, ".", ms=3, color="0.5", label="crest to trough")
     ax.axhspan(0.95, 1.05, color="0.9", label="±5 %")
-    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="target (Biesel stroke)")
-    ax.axvspan(2.0, 2.0 + 2 * lam, color="C2", alpha=0.08, label="two wavelengths")
+    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="target (far field)" if gen else "target (Biesel stroke)")
+    ax.axvspan(x_from, x_from + 2 * lam, color="C2", alpha=0.08, label="two wavelengths")
+    if gen:
+        ax.axvspan(gen["min"][0], gen["max"][0], color="C0", alpha=0.08, label="generating zone")
     zone = case["relaxation_zones"]["absorber"]["min"][0]
     ax.axvline(zone, color="C3", lw=0.8, label="absorbing zone")
     ax.set_ylim(0, 1.5)
@@ -974,6 +983,73 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     stopped=stopped, time_reached_s=sim.time)
 
 
+# ---- current through a channel ----------------------------------------------------------------------------
+def channel_current(out: Path, spacings=(0.05, 0.025), until: float = 20.0, start: float = 10.0) -> list:
+    """A uniform current through cases/channel_current_2d: an inlet feeds it, an open boundary lets it
+    go. After ``start`` (s): the volume flux in (the points the inlet made, Delta^2 each, per second)
+    and out (the points removed behind the open end) against U h, their imbalance, the free surface's
+    mean level at every wave probe against the still level, and the fluid's mean horizontal velocity
+    against U at the end. Chart channel_current.png."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    base = load("channel_current_2d")
+    U = float(base["waves"]["velocity"][0])
+    h = float(base["waves"]["still_water_level"])
+    records, runs = [], []
+    for dx in spacings:
+        case = copy.deepcopy(base)
+        case["resolution"]["spacing"] = dx
+        case["end_time"] = until
+        tag = f"channel_current_{1000 * dx:g}mm"
+        sim = _simulation(case, tag)
+        wall, stopped = _run(sim, "channel current", until=until, output=out / tag)
+        lt = np.asarray(sim.log["time"], float)
+        made = np.asarray(sim.log["created"], float)
+        gone = np.asarray(sim.log["removed"], float)
+        late = lt > start
+        span = lt[-1] - start if len(lt) else 0.0
+        flux_in = float(made[late].sum()) * dx ** 2 / span if span > 0 else math.nan
+        flux_out = float(gone[late].sum()) * dx ** 2 / span if span > 0 else math.nan
+        t = np.asarray(sim.probes["time"], float)
+        m = t > start
+        levels = np.array([np.nanmean(np.asarray(sim.probes[n], float)[m]) for n in sim.wave_probe_names])
+        xs = np.array([w[0] for w in case["wave_probes"]])
+        u = sim.velocities
+        runs.append((dx, lt, np.cumsum(made) * dx ** 2, np.cumsum(gone) * dx ** 2, xs, levels))
+        records.append(_figures(
+            f"channel current Δ={1000 * dx:g}mm", sim, wall, spacing_m=dx, flux_target_m2_s=U * h,
+            flux_in_m2_s=flux_in, flux_out_m2_s=flux_out,
+            flux_imbalance=(flux_in - flux_out) / (U * h) if np.isfinite(flux_in) else math.nan,
+            flux_in_error=flux_in / (U * h) - 1 if np.isfinite(flux_in) else math.nan,
+            surface_deviation_max_m=float(np.nanmax(np.abs(levels - h))),
+            surface_slope=float(np.polyfit(xs, levels, 1)[0]) if np.isfinite(levels).all() else math.nan,
+            mean_velocity_error=float(np.mean(u[:, 0]) / U - 1) if len(u) else math.nan,
+            volume_drift_max=float(np.max(np.abs(np.asarray(sim.log["volume"], float) / sim.initial_volume - 1))),
+            stopped=stopped, time_reached_s=sim.time))
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.4, 6.0))
+    for k, (dx, lt, vin, vout, xs, levels) in enumerate(runs):
+        ax.plot(lt, vin, color=f"C{k}", label=f"in, Δ = {1000 * dx:g} mm")
+        ax.plot(lt, vout, color=f"C{k}", ls="--", label=f"out, Δ = {1000 * dx:g} mm")
+        ax2.plot(xs, 1000 * (levels - h), "o-", color=f"C{k}", ms=3, label=f"Δ = {1000 * dx:g} mm")
+    ax.plot([0, until], [0, U * h * until], "k:", lw=0.8, label="U h t")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("volume through the boundary [m²]")
+    ax.legend(fontsize=7)
+    ax2.axhline(0, color="k", lw=0.8)
+    ax2.set_ylim(-0.1 * 1000 * h, 0.1 * 1000 * h)
+    ax2.set_xlabel("x [m]")
+    ax2.set_ylabel(f"mean level - still level after {start:g} s [mm]")
+    ax2.legend(fontsize=7)
+    fig.suptitle(f"Current through a channel: U = {U:g} m/s, h = {h:g} m, inlet to open boundary", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "channel_current.png", dpi=130)
+    plt.close(fig)
+    return records
+
+
 # ---- determinism -------------------------------------------------------------------------------------------
 def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None, ratio: int = 20) -> dict:
     """The 2D dam break (a/Δ = ``ratio``) run twice with 2 threads and once with 1: identical probes and
@@ -1005,7 +1081,7 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
           "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "wave_tank": None,
-          "lng_tank": None, "ritter": None, "determinism": None}
+          "lng_tank": None, "ritter": None, "channel_current": None, "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -1059,7 +1135,7 @@ def main(argv=None) -> int:
             else:
                 records.append(floating_box(out))
         elif name == "wave_tank":
-            for file in ("case.json", "case_flap.json"):
+            for file in ("case_inlet.json", "case.json", "case_flap.json"):
                 records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else
                                wave_tank(out, file=file))
         elif name == "lng_tank":  # the file's 10 mm for 30 s; quick: 20 mm for two periods
@@ -1067,6 +1143,8 @@ def main(argv=None) -> int:
         elif name == "ritter":  # quick: 20 mm only, the open-boundary check at 20 mm to 1.5 s
             records += (ritter(out, spacings=(0.02,), reflection_spacing=0.02, reflection_until=1.5) if a.quick
                         else ritter(out))
+        elif name == "channel_current":  # quick: 50 mm only
+            records += channel_current(out, spacings=(0.05,) if a.quick else (0.05, 0.025))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

@@ -146,6 +146,25 @@ class Sum final : public WaveField {
   std::vector<std::shared_ptr<const WaveField>> fields_;
 };
 
+/// A field grown in from rest over `duration` seconds by the half-cosine r(t) = (1 - cos(pi t /
+/// duration)) / 2 (1 after it): a far field switched on at t = 0 would jolt still water.
+/// Elevation, velocity and dynamic pressure are r times the field's; the acceleration is
+/// r a + r' u.
+class Ramp final : public WaveField {
+ public:
+  Ramp(std::shared_ptr<const WaveField> field, double duration);
+  double elevation(const Vec3d& x, double t) const override { return factor(t) * field_->elevation(x, t); }
+  Vec3d velocity(const Vec3d& x, double t) const override { return factor(t) * field_->velocity(x, t); }
+  Vec3d acceleration(const Vec3d& x, double t) const override;
+  double dynamic_pressure(const Vec3d& x, double t) const override { return factor(t) * field_->dynamic_pressure(x, t); }
+  double time_scale() const override { return field_->time_scale(); }
+  double factor(double t) const;
+
+ private:
+  std::shared_ptr<const WaveField> field_;
+  double duration_;
+};
+
 /// A far field given on a lattice: the elevation at horizontal nodes and times, the velocity and
 /// dynamic pressure at horizontal nodes, heights z and times, interpolated linearly in each (a
 /// potential-flow solver's output, or a function sampled in Python). Nodes along every axis
