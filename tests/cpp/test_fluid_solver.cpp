@@ -339,6 +339,41 @@ TEST(PrescribedMotion, OscillationAboutTheCentreOfGravity) {
   EXPECT_NEAR(a.x(), -alpha - std::pow(2 * M_PI / 2.0, 2) * 0.1, 1e-12);
 }
 
+
+TEST(FluidSolver, AnInletMakesTheCurrentsVolumeFlux) {
+  // A channel 2 m long with 0.5 m of water: an inlet at x = 0 fed by a 0.2 m/s current, an open
+  // end at x = 2 m. Each of the 10 lanes under the surface makes U dt / Delta points a step: in
+  // t = 2 s the inlet makes U h t / Delta^2 = 80 points (a lane's last one may still be behind), as
+  // many leave, and the point count stays.
+  const double d = 0.05, U = 0.2;
+  std::vector<Patch<2, double>> solids{
+      make_polyline<double>("floor", PatchType::solid, {V2(0, 0), V2(2, 0)}, false),
+      make_polyline<double>("inlet", PatchType::solid, {V2(0, 0), V2(0, 1)}, false),
+      make_polyline<double>("outlet", PatchType::solid, {V2(2, 0), V2(2, 1)}, false)};
+  std::vector<V2> points;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 40; ++i) points.push_back(V2((i + 0.5) * d, (j + 0.5) * d));
+  std::vector<WallCondition<2, double>> walls(3);
+  walls[0].free_slip = true;
+  walls[1].inlet = true;
+  walls[2].open = true;
+  SolverSettings s;
+  s.spacing = d;
+  s.viscosity = 1e-6;
+  FluidSolver<2, double> solver(s, solids, walls, points, V2(U, 0));
+  EXPECT_THROW(solver.add_inlet(0, nullptr, Vec<2, double>::Zero()), std::invalid_argument);  // not an inlet
+  solver.add_inlet(1, std::make_shared<waves::UniformCurrent>(waves::Vec3d(U, 0, 0)), Vec<2, double>(0, 0.5));
+  EXPECT_THROW(solver.add_inlet(1, nullptr, Vec<2, double>::Zero()), std::invalid_argument);  // fed twice
+  EXPECT_EQ(solver.inlets()[0].lanes.size(), 20u);  // the patch is 1 m high: lanes above the water too
+  while (solver.time() < 2.0) solver.step(2.0 - solver.time());
+  const Index made = solver.total_created();
+  EXPECT_NEAR(double(made), U * 0.5 * 2.0 / (d * d), 10.0);
+  EXPECT_NEAR(double(solver.fluid_size()), 400.0, 10.0);
+  double umean = 0;
+  for (Index i = 0; i < solver.fluid_size(); ++i) umean += solver.cloud().velocity[i][0];
+  EXPECT_NEAR(umean / double(solver.fluid_size()), U, 0.01 * U);
+}
+
 }  // namespace
 }  // namespace gw
 

@@ -258,3 +258,27 @@ TEST(Waves, LatticeFieldIsExactForMultilinearData) {
 }
 
 }  // namespace gw::waves
+
+namespace gw::waves {
+
+TEST(Waves, SumAddsAndRampGrowsFromRest) {
+  auto airy = std::make_shared<Airy>(0.2, 1.6, 1.0);
+  auto current = std::make_shared<UniformCurrent>(Vec3d(0.1, 0.0, -0.02));
+  const Sum sum({airy, current});
+  const Vec3d x(0.3, 0.0, -0.4);
+  EXPECT_NEAR((sum.velocity(x, 0.7) - airy->velocity(x, 0.7) - Vec3d(0.1, 0.0, -0.02)).norm(), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(sum.elevation(x, 0.7), airy->elevation(x, 0.7));
+  EXPECT_DOUBLE_EQ(sum.time_scale(), 1.6);
+  EXPECT_THROW(Sum({airy, nullptr}), std::invalid_argument);
+  const Ramp ramp(airy, 3.2);
+  EXPECT_DOUBLE_EQ(ramp.factor(-1.0), 0.0);
+  EXPECT_NEAR(ramp.factor(1.6), 0.5, 1e-15);
+  EXPECT_DOUBLE_EQ(ramp.factor(4.0), 1.0);
+  // the acceleration is d/dt of the ramped velocity: against a central difference
+  const double t = 1.1, e = 1e-5;
+  const Vec3d fd = (ramp.velocity(x, t + e) - ramp.velocity(x, t - e)) / (2 * e);
+  EXPECT_NEAR((ramp.acceleration(x, t) - fd).norm(), 0.0, 1e-8);
+  EXPECT_THROW(Ramp(airy, -1.0), std::invalid_argument);
+}
+
+}  // namespace gw::waves
