@@ -48,6 +48,7 @@ add_library(greenwater_core STATIC
   cpp/src/solver/free_surface.cpp
   cpp/src/solver/inflow.cpp
   cpp/src/solver/momentum.cpp
+  cpp/src/solver/momentum_source.cpp
   cpp/src/solver/neighbours.cpp
   cpp/src/solver/point_order.cpp
   cpp/src/solver/position_based_dynamics.cpp

@@ -211,6 +211,28 @@ void bind(py::module_& m, const std::string& suffix) {
           py::arg("patch"), py::arg("field"), py::arg("origin"),
           "Feeds an inlet patch (index; its wall tuple's fourth entry True) from a _core.waves.WaveField (None: "
           "still water) evaluated at x - origin (inlet.hpp, thesis §3.9.2)")
+      .def(
+          "add_momentum_source",
+          [](S& s, const std::string& name, const std::vector<double>& centre, const std::vector<double>& direction,
+             double width, double gravity, double ramp, const std::vector<double>& amplitude,
+             const std::vector<double>& omega, const std::vector<double>& phase) {
+            if (centre.size() != Dim || direction.size() != Dim)
+              throw py::value_error("momentum source '" + name + "': centre and direction need " + std::to_string(Dim) +
+                                    " components");
+            MomentumSource<Dim> m;
+            m.name = name;
+            for (int a = 0; a < Dim; ++a) m.centre[a] = centre[a], m.direction[a] = direction[a];
+            m.width = width;
+            m.gravity = gravity;
+            m.ramp = ramp;
+            m.amplitude = amplitude;
+            m.omega = omega;
+            m.phase = phase;
+            return s.add_momentum_source(std::move(m));
+          },
+          py::arg("name"), py::arg("centre"), py::arg("direction"), py::arg("width"), py::arg("gravity"),
+          py::arg("ramp"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
+          "Choi & Yoon's internal wavemaker (momentum_source.hpp, appendix I): components D_j, omega_j, eps_j")
       .def("inlet_lanes", [](const S& s, Index k) {
             const auto& in = s.inlets().at(static_cast<std::size_t>(k));
             return py::make_tuple(in.lanes.size(), in.created);

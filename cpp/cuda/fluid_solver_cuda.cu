@@ -23,6 +23,7 @@
 #include "../src/solver/free_surface.cpp"
 #include "../src/solver/inflow.cpp"
 #include "../src/solver/momentum.cpp"
+#include "../src/solver/momentum_source.cpp"
 #include "../src/solver/neighbours.cpp"
 #include "../src/solver/point_order.cpp"
 #include "../src/solver/position_based_dynamics.cpp"

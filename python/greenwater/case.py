@@ -147,10 +147,10 @@ waves                              the far field relaxation zones and inlets tak
                                    level (required); origin: where the phase is counted from, a
                                    horizontal (d-1)-vector or, in 2D, a number [0]; direction and phase
                                    in degrees [0]; stretching "wheeler" | "none" [airy, irregular:
-                                   "wheeler"; stokes2: "none"]; return_current: regular waves only, a
-                                   uniform current -M/d under the wave that returns its mean mass
-                                   transport M (as in a closed tank), so an inlet feeds no net volume
-                                   [false]; ramp: seconds over which the far field grows from rest by a
+                                   "wheeler"; stokes2: "none"]; return_current: waves only, a uniform
+                                   current -M/d under the wave that returns its mean mass transport M
+                                   (as in a closed tank; an irregular sea's averaged over 256 peak
+                                   periods), so an inlet feeds no net volume [false]; ramp: seconds over which the far field grows from rest by a
                                    half-cosine (a wave switched on at once jolts still water) [0]
 relaxation_zones.NAME              a box in which the fluid velocity is blended with a target by (3.101):
                                    min, max (d-vectors); outer, the face where the target is imposed
@@ -163,6 +163,11 @@ relaxation_zones.NAME              a box in which the fluid velocity is blended 
                                    step (absorbing zones: docs/decisions/024-absorbing-zones.md) [None:
                                    (3.101) once per step]; velocity [true]; source: also blend the
                                    pressure equation's source with 0 [false]
+momentum_sources.NAME              Choi & Yoon's internal wavemaker (appendix I): a horizontal momentum
+                                   source over the water column across the line through ``centre``
+                                   (a d-point) normal to the waves' direction, of ``width`` m (beta =
+                                   20 / w^2), making the waves section's waves (airy, stokes2,
+                                   irregular) on both sides; ramp: s [the waves section's ramp]
 probes                             pressure probes, list of d-points [[]]
 wave_probes                        free-surface elevation along the vertical (last coordinate)
                                    line through each point, list of d-points [[]]
@@ -276,6 +281,7 @@ CASE_DEFAULTS = {
               "depth": None, "direction": 0.0, "phase": 0.0, "stretching": None, "hs": None, "tp": None,
               "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10,
               "return_current": False, "ramp": 0.0},
+    "momentum_source": {"centre": REQUIRED, "width": REQUIRED, "ramp": None},
     "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
@@ -305,7 +311,8 @@ _UNSUPPORTED = {
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
              "free_surface", "divergence_damping", "output", "statistics")
-_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes", "waves", "relaxation_zones")
+_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes", "waves", "relaxation_zones",
+               "momentum_sources")
 #: waves.theory -> the fields it needs
 WAVE_THEORIES = {"airy": ("height", "period", "depth"), "stokes2": ("height", "period", "depth"),
                  "fenton": ("height", "period", "depth"),
@@ -622,6 +629,7 @@ class _Validator:
         case["probe_patches"] = owners  # the patch a probe is fixed to (it moves with its body), or None
         case["waves"] = self.waves(raw["waves"]) if "waves" in raw else None
         case["relaxation_zones"] = self.relaxation_zones(raw.get("relaxation_zones", {}), case["waves"])
+        case["momentum_sources"] = self.momentum_sources(raw.get("momentum_sources", {}), case["waves"])
         for pname, patch in case["patches"].items():
             if patch.get("type") == "inlet" and case["waves"] is None:
                 self.error(f"patches.{pname}.type", "an inlet imposes the far field of the waves section; add one "
@@ -662,9 +670,8 @@ class _Validator:
         if theory != "fenton" and "order" in given:
             self.error("waves.order", f"only used by theory \"fenton\" (the number of Fourier terms), not \"{theory}\"; "
                                       "remove it")
-        if theory in ("current", "irregular") and out.get("return_current"):
-            self.error("waves.return_current", f"only for regular waves (a period to average the mass transport over), "
-                                               f"not theory \"{theory}\"; remove it")
+        if theory == "current" and out.get("return_current"):
+            self.error("waves.return_current", "only for waves (a current has no mass transport to return); remove it")
         if out.get("origin") is None:
             out["origin"] = [0.0] * (self.d - 1)
         return out
@@ -701,6 +708,26 @@ class _Validator:
             if zone.get("target") == "waves" and waves is None:
                 self.error(f"{path}.target", "\"waves\" needs a waves section (the far field); add one or use \"still\"")
             out[name] = zone
+        return out
+
+    def momentum_sources(self, raw, waves):
+        if not isinstance(raw, dict):
+            self.error("momentum_sources", f"expected an object {{\"name\": {{...}}, ...}}, got {_show(raw)}")
+            return {}
+        out = {}
+        for name, z in raw.items():
+            path = f"momentum_sources.{name}"
+            src, _ = self.section(path, z, {
+                "centre": self.vector,
+                "width": lambda p, x: self.number(p, x, gt=0, unit="m"),
+                "ramp": lambda p, x: None if x is None else self.number(p, x, ge=0, unit="s"),
+            }, defaults_key="momentum_source")
+            if waves is None:
+                self.error(path, "a momentum source makes the waves of the waves section; add one")
+            elif waves.get("theory") not in ("airy", "stokes2", "irregular"):
+                self.error(path, f"a momentum source makes airy, stokes2 or irregular waves, not theory "
+                                 f"\"{waves.get('theory')}\"")
+            out[name] = src
         return out
 
     def name(self, path, x):

@@ -295,6 +295,15 @@ class Simulation:
                     self.add_inlet(pname, self.far_field, still_water_level=w["still_water_level"], origin=w["origin"])
                 except ValueError as e:
                     raise CaseError([f"patches.{pname}: {e}"]) from None
+        #: the internal wavemakers by name (appendix I)
+        self.momentum_sources = {}
+        for mname, m in c["momentum_sources"].items():
+            w = c["waves"]
+            try:
+                self.add_momentum_source(mname, m["centre"], m["width"], self.far_field,
+                                         ramp=m["ramp"] if m["ramp"] is not None else w["ramp"])
+            except ValueError as e:
+                raise CaseError([f"momentum_sources.{mname}: {e}"]) from None
         # the initial fill settled into the gaps at walls the lattice is not aligned with (fluid.settle)
         #: steps of settling before t = 0, and the largest offset of a near-wall point from Delta/2
         #: (spacings): 0 where every wall stands Delta/2 off the lattice
@@ -371,6 +380,24 @@ class Simulation:
         self.relaxation_zones[name] = {"min": lo.tolist(), "max": hi.tolist(), "outer": outer,
                                        "target": target if isinstance(target, str) else "waves",
                                        "weighting": weighting, "beta": float(beta), "rate": rate}
+
+    def add_momentum_source(self, name: str, centre, width: float, wave, ramp: float = 0.0) -> None:
+        """Choi & Yoon's internal wavemaker (thesis appendix I): a horizontal momentum source over the
+        water column within ``width`` of the line through ``centre`` (a case point) normal to the
+        wave's direction, that makes ``wave`` (greenwater.waves Airy, Stokes2 — its first order — or
+        Irregular) travelling away on both sides; grown in over ``ramp`` s. Absorb both ends."""
+        d = self.dimensions
+        comp = waves.momentum_source_components(wave, float(width), float(np.linalg.norm(self.case["gravity"])))
+        base = wave.field if isinstance(wave, waves.Ramped) else wave
+        angle = float(getattr(base, "direction", 0.0) or 0.0)
+        direction = [math.cos(angle), 0.0] if d == 2 else [math.cos(angle), math.sin(angle), 0.0]
+        centre = np.asarray(centre, float).reshape(-1)
+        if centre.shape != (d,):
+            raise ValueError(f"centre must have {d} coordinates")
+        self._solver.add_momentum_source(name, centre.tolist(), direction, float(width),
+                                         float(np.linalg.norm(self.case["gravity"])), float(ramp or 0.0),
+                                         comp["amplitude"], comp["omega"], comp["phase"])
+        self.momentum_sources[name] = {"centre": centre.tolist(), "width": float(width), "components": len(comp["omega"])}
 
     def add_inlet(self, patch: str, target=None, still_water_level: float | None = None, origin=None) -> None:
         """Makes the patch ``patch`` (of type "inlet" in the case) an inlet (thesis §3.9.2) fed by

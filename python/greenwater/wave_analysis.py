@@ -23,7 +23,7 @@ import numpy as np
 
 from greenwater.waves import STANDARD_GRAVITY, wavenumber
 
-__all__ = ["reflection", "wave_height", "harmonic_height", "phase_profile", "main"]
+__all__ = ["reflection", "wave_height", "harmonic_height", "phase_profile", "spectrum", "significant_height", "main"]
 
 
 def _uniform(t, eta, start, end, samples=None):
@@ -140,6 +140,29 @@ def harmonic_height(t, eta, period: float, start: float, end: float, harmonics: 
         cols += [np.cos(n * om * tw), np.sin(n * om * tw)]
     coef, *_ = np.linalg.lstsq(np.column_stack(cols), e[w], rcond=None)
     return 2 * math.hypot(coef[1], coef[2])
+
+
+def spectrum(t, eta, start: float, end: float, segment: float) -> tuple[np.ndarray, np.ndarray]:
+    """The record's one-sided variance spectrum over [start, end] by Welch's method (Hann windows of
+    ``segment`` seconds, half overlapping, the mean taken out): frequencies f (Hz) and S(f) (m^2/Hz),
+    so that the integral of S over f is the record's variance. The record is resampled onto a
+    uniform grid at its own mean sampling interval."""
+    from scipy.signal import welch
+
+    grid, e = _uniform(t, eta, start, end)
+    dt = (grid[-1] - grid[0]) / (len(grid) - 1)
+    n = min(len(grid), max(8, int(round(segment / dt))))
+    f, S = welch(e - e.mean(), fs=1.0 / dt, window="hann", nperseg=n, noverlap=n // 2, detrend="constant")
+    return f, S
+
+
+def significant_height(f, S, band: tuple[float, float] | None = None) -> float:
+    """H_m0 = 4 sqrt(m0) (m) of a spectrum S(f), m0 its integral over ``band`` (Hz; all of it when None)."""
+    f = np.asarray(f, float)
+    S = np.asarray(S, float)
+    w = np.ones_like(f, bool) if band is None else (f >= band[0]) & (f <= band[1])
+    integrate = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 names it trapz
+    return 4.0 * math.sqrt(max(float(integrate(S[w], f[w])) if np.count_nonzero(w) > 1 else 0.0, 0.0))
 
 
 def phase_profile(t, records, positions, period: float, start: float, end: float) -> dict:

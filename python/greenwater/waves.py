@@ -34,7 +34,8 @@ import numpy as np
 from greenwater import _core
 
 __all__ = ["Airy", "Stokes2", "Fenton", "Irregular", "Lattice", "Current", "Sum", "Ramped", "wavenumber", "spectral_density",
-           "mean_mass_flux", "with_return_current", "WaveField", "from_case"]
+           "mean_mass_flux", "with_return_current", "momentum_source_amplitude", "momentum_source_components",
+           "WaveField", "from_case"]
 
 _w = _core.waves
 STANDARD_GRAVITY = 9.80665
@@ -208,13 +209,17 @@ def with_return_current(wave: WaveField, period: float | None = None, depth: flo
                         direction: float | None = None) -> Sum:
     """The wave plus the uniform current -M / d along its direction that takes its mean mass transport
     M (``mean_mass_flux``) back, as the return flow of a closed tank does: the far field an inlet
-    feeds no net volume from. Period, depth and direction default to the wave's own."""
+    feeds no net volume from. Period, depth and direction default to the wave's own; an irregular
+    sea's transport is averaged over 256 peak periods."""
+    samples, levels = 64, 400
+    if period is None and getattr(wave, "tp", None):
+        period, samples, levels = 256 * wave.tp, 4096, 100
     period = period if period is not None else getattr(wave, "period", None)
     direction = direction if direction is not None else getattr(wave, "direction", 0.0)
     depth = depth if depth is not None else wave.depth
     if period is None:
         raise ValueError("with_return_current: the wave has no period; give one")
-    m = mean_mass_flux(wave, period, depth, direction)
+    m = mean_mass_flux(wave, period, depth, direction, samples=samples, levels=levels)
     u = -m / depth
     return Sum(wave, Current([u * math.cos(direction), u * math.sin(direction), 0.0]))
 
@@ -516,6 +521,47 @@ def from_case(spec: dict, gravity: float = STANDARD_GRAVITY) -> WaveField:
     if spec.get("return_current"):
         wave = with_return_current(wave)
     return Ramped(wave, spec["ramp"]) if spec.get("ramp") else wave
+
+
+# ---- the internal wavemaker of Choi & Yoon (appendix I) ---------------------------------------------------
+
+#: Nwogu's extended Boussinesq coefficients of appendix I: z_a = -0.53 d, lambda = (z_a/d)(z_a/(2d) + 1)
+NWOGU_LAMBDA = -0.38955
+NWOGU_LAMBDA1 = NWOGU_LAMBDA + 1.0 / 3.0
+
+
+def momentum_source_amplitude(height: float, omega: float, depth: float, width: float, angle: float = 0.0,
+                              gravity: float = STANDARD_GRAVITY) -> float:
+    """Appendix I's source amplitude D (m/s) for a wave of height H and frequency omega:
+    D = H (omega^2 - lambda_1 g k^4 d^3) cos(theta) / (omega I k [1 - lambda (k d)^2]),
+    I = sqrt(pi / beta) exp(-k^2 / (4 beta)), beta = 20 / w^2, k from the linear dispersion relation."""
+    w = _positive("momentum source: width", width, "m")
+    om = _positive("momentum source: omega", omega, "rad/s")
+    d = _positive("momentum source: depth", depth, "m")
+    k = wavenumber(om, d, gravity)
+    beta = 20.0 / (w * w)
+    integral = math.sqrt(math.pi / beta) * math.exp(-k * k / (4 * beta))
+    return (height * (om * om - NWOGU_LAMBDA1 * gravity * k ** 4 * d ** 3) * math.cos(angle)
+            / (om * integral * k * (1 - NWOGU_LAMBDA * (k * d) ** 2)))
+
+
+def momentum_source_components(wave: WaveField, width: float, gravity: float = STANDARD_GRAVITY) -> dict:
+    """Appendix I's components (amplitude D_j, omega_j, phase eps_j) that make ``wave`` — a regular
+    Airy or Stokes wave (one component, its first order) or an irregular sea (one per component,
+    H_j = 2 a_j, eps_j = -phi_j) — on both sides of a source of the given width."""
+    if isinstance(wave, Ramped):
+        wave = wave.field
+    if isinstance(wave, Irregular):
+        c = wave.components
+        omegas = [float(x) for x in c["omega"]]
+        amps = [momentum_source_amplitude(2 * float(a), om, wave.depth, width, 0.0, gravity)
+                for a, om in zip(c["amplitude"], omegas)]
+        return {"amplitude": amps, "omega": omegas, "phase": [-float(p) for p in c["phase"]]}
+    if isinstance(wave, _Regular):
+        om = 2 * math.pi / wave.period
+        return {"amplitude": [momentum_source_amplitude(wave.height, om, wave.depth, width, 0.0, gravity)],
+                "omega": [om], "phase": [0.0]}
+    raise ValueError(f"a momentum source makes Airy, Stokes2 or Irregular waves, got {wave!r}")
 
 
 # ---- wavemakers (appendix H): Biesel's transfer functions -------------------------------------------

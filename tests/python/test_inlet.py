@@ -40,7 +40,7 @@ def test_an_inlet_needs_a_far_field_and_refuses_wall_fields():
     assert "patches.inlet.wall: only solid patches have walls" in text
     raw = channel()
     raw["waves"]["return_current"] = True
-    with pytest.raises(CaseError, match=r"waves\.return_current: only for regular waves"):
+    with pytest.raises(CaseError, match=r"waves\.return_current: only for waves"):
         validate_case(raw)
     raw = channel()
     raw["waves"]["ramp"] = -1

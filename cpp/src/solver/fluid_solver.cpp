@@ -192,6 +192,7 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
     timer.lap(Phase::bodies);
   }
   momentum(dt);  // steps 11-12
+  if (!momentum_sources_.empty()) apply_momentum_sources(dt);  // appendix I: the internal wavemaker
   if (!relaxation_zones_.empty()) relax_velocity(dt);
   timer.lap(Phase::momentum);
   advect(dt);  // step 13

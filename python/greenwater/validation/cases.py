@@ -876,9 +876,10 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     case["resolution"]["spacing"] = spacing
     case["end_time"] = until
     wm = next((p["wavemaker"] for p in case["patches"].values() if "wavemaker" in p), None)
-    if wm is None:  # an inlet and a generating relaxation zone: the target is the waves section's
+    if wm is None:  # an inlet and a generating zone, or a momentum source: the target is the waves section's
         w = case["waves"]
-        wm = {"type": "inlet", "height": w["height"], "period": w["period"], "depth": w["depth"],
+        wm = {"type": "source" if case.get("momentum_sources") else "inlet",
+              "height": w["height"], "period": w["period"], "depth": w["depth"],
               "ramp": w.get("ramp", 0.0) / w["period"]}
     H, T, depth = wm["height"], wm["period"], wm["depth"]
     # the two wavelengths measured start past the generating zone, or two depths from a wavemaker
@@ -983,6 +984,87 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     stopped=stopped, time_reached_s=sim.time)
 
 
+# ---- irregular waves ---------------------------------------------------------------------------------------
+def irregular_waves(out: Path, spacing: float = 0.04, periods: float = 200.0, segment_periods: float = 32.0) -> dict:
+    """The JONSWAP sea of cases/irregular_waves_2d for ``periods`` peak periods: at each wave probe
+    past the generating zone, H_m0 = 4 sqrt(m0) of the measured record (Welch spectrum, segments of
+    ``segment_periods`` Tp, m0 over the components' band 0.5-3 f_p) against the case's Hs and
+    against the far field's own realisation at the probe over the same window; the spectral peak;
+    the fluid volume. Chart irregular_waves.png (spectra and a stretch of the records)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from greenwater import waves
+    from greenwater.wave_analysis import significant_height, spectrum
+
+    case = load("irregular_waves_2d")
+    w = case["waves"]
+    hs, tp, depth = w["hs"], w["tp"], w["depth"]
+    case["resolution"]["spacing"] = spacing
+    case["end_time"] = periods * tp
+    tag = f"irregular_waves_{1000 * spacing:g}mm_{periods:g}Tp"
+    sim = _simulation(case, tag)
+    wall, stopped = _run(sim, "irregular waves", output=out / tag)
+    t = np.asarray(sim.probes["time"], float)
+    omega_p = 2 * math.pi / tp
+    kp = waves.wavenumber(omega_p, depth)
+    cg = 0.5 * omega_p / kp * (1 + 2 * kp * depth / math.sinh(2 * kp * depth))
+    band = (0.5 / tp, 3.0 / tp)
+    segment = min(segment_periods * tp, 0.5 * (t[-1] - t[0]))
+    still = w["still_water_level"]
+    rows, spectra = [], []
+    for n, p in zip(sim.wave_probe_names, case["wave_probes"]):
+        start = w["ramp"] + p[0] / cg + 5 * tp  # the ramp and the peak's group front have passed
+        if t[-1] - start < 4 * tp:
+            continue
+        e = np.asarray(sim.probes[n], float) - still
+        far = np.array([float(sim.far_field.elevation([p[0], 0.0], tt)) for tt in t])
+        f, S = spectrum(t, e, start, t[-1], segment)
+        ff, Sf = spectrum(t, far, start, t[-1], segment)
+        h = significant_height(f, S, band)
+        hf = significant_height(ff, Sf, band)
+        peak = float(f[np.argmax(np.where((f >= band[0]) & (f <= band[1]), S, 0))])
+        rows.append({"x": p[0], "hs": h, "hs_far_field": hf, "peak_hz": peak})
+        spectra.append((p[0], f, S, ff, Sf))
+    hs_mean = float(np.mean([r["hs"] for r in rows])) if rows else math.nan
+    hs_far = float(np.mean([r["hs_far_field"] for r in rows])) if rows else math.nan
+    vol = np.asarray(sim.log["volume"], float)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.4, 7.0))
+    fa = np.linspace(band[0] * 0.8, band[1], 300)
+    ax.plot(fa, 2 * math.pi * waves.spectral_density(2 * math.pi * fa, hs, tp, w["spectrum"], w["gamma"]), "k-", lw=1.2,
+            label=f"JONSWAP target (Hs = {hs:g} m)")
+    for k, (x, f, S, ff, Sf) in enumerate(spectra[:2]):
+        ax.plot(f, S, color=f"C{k}", lw=1, label=f"greenwater x = {x:g} m (Hm0 = {rows[k]['hs']:.4f} m)")
+        ax.plot(ff, Sf, color=f"C{k}", lw=0.8, ls="--", label=f"far field at x = {x:g} m (Hm0 = {rows[k]['hs_far_field']:.4f} m)")
+    ax.set_xlim(0, band[1] * 1.1)
+    ax.set_xlabel("f [Hz]")
+    ax.set_ylabel("S(f) [m²/Hz]")
+    ax.legend(fontsize=7)
+    if spectra:
+        x0 = spectra[0][0]
+        n0 = sim.wave_probe_names[[p[0] for p in case["wave_probes"]].index(x0)]
+        show = (t > t[-1] - 20 * tp)
+        ax2.plot(t[show], np.asarray(sim.probes[n0], float)[show] - still, lw=0.8, label=f"greenwater x = {x0:g} m")
+        ax2.plot(t[show], [float(sim.far_field.elevation([x0, 0.0], tt)) for tt in t[show]], lw=0.8, ls="--",
+                 label="far field")
+        ax2.set_xlabel("t [s]")
+        ax2.set_ylabel("η [m]")
+        ax2.legend(fontsize=7)
+    fig.suptitle(f"Irregular waves: JONSWAP Hs = {hs:g} m, Tp = {tp:g} s, γ = {w['gamma']:g}, d = {depth:g} m, "
+                 f"Δ = {1000 * spacing:g} mm, {periods:g} Tp", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out / "irregular_waves.png", dpi=130)
+    plt.close(fig)
+    return _figures(f"irregular waves Δ={1000 * spacing:g}mm {periods:g}Tp", sim, wall, spacing_m=spacing, hs_target_m=hs,
+                    hs_m=hs_mean, hs_error=hs_mean / hs - 1, hs_far_field_m=hs_far,
+                    hs_error_far_field=hs_mean / hs_far - 1 if hs_far > 0 else math.nan,
+                    peak_frequency_error=float(np.mean([r["peak_hz"] for r in rows])) * tp - 1 if rows else math.nan,
+                    probes=rows, volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
+                    stopped=stopped, time_reached_s=sim.time)
+
+
 # ---- current through a channel ----------------------------------------------------------------------------
 def channel_current(out: Path, spacings=(0.05, 0.025), until: float = 20.0, start: float = 10.0) -> list:
     """A uniform current through cases/channel_current_2d: an inlet feeds it, an open boundary lets it
@@ -1081,7 +1163,8 @@ def determinism(out: Path, until: float = 0.1, preconditioner: str | None = None
 
 _CASES = {"still_water": None, "dam_break": None, "lobovsky": None, "cavity": None, "sloshing": None,
           "sudden_stop": None, "wedge": None, "floating_box": None, "sloshing_long_run": None, "wave_tank": None,
-          "lng_tank": None, "ritter": None, "channel_current": None, "determinism": None}
+          "lng_tank": None, "ritter": None, "channel_current": None, "irregular_waves": None,
+          "determinism": None}
 
 
 def main(argv=None) -> int:
@@ -1145,6 +1228,9 @@ def main(argv=None) -> int:
                         else ritter(out))
         elif name == "channel_current":  # quick: 50 mm only
             records += channel_current(out, spacings=(0.05,) if a.quick else (0.05, 0.025))
+        elif name == "irregular_waves":  # quick: 50 mm, 20 peak periods
+            records.append(irregular_waves(out, spacing=0.05, periods=20.0, segment_periods=8.0) if a.quick else
+                           irregular_waves(out))
         elif name == "determinism":
             records.append(determinism(out))
     with open(out / f"summary_{a.case}{'_quick' if a.quick else ''}.json", "w", encoding="utf-8") as f:

@@ -24,6 +24,7 @@
 #include "greenwater/poisson.hpp"
 #include "greenwater/solver/body_motion.hpp"
 #include "greenwater/solver/inlet.hpp"
+#include "greenwater/solver/momentum_source.hpp"
 #include "greenwater/solver/relaxation_zone.hpp"
 #include "greenwater/solver/solver_settings.hpp"
 
@@ -195,6 +196,12 @@ class FluidSolver {
   Index add_inlet(Index patch, std::shared_ptr<const waves::WaveField> field, const Vec<Dim, double>& origin);
   const std::vector<Inlet<Dim>>& inlets() const { return inlets_; }
 
+  // ---- internal wavemakers (momentum_source.cpp, thesis appendix I) ----
+  /// Adds Choi & Yoon's momentum source; from the next step on the fluid points within its width
+  /// get its acceleration. Throws std::invalid_argument for a width <= 0, a direction that is not
+  /// a horizontal unit vector, or components of unequal counts or omega <= 0.
+  Index add_momentum_source(MomentumSource<Dim> source);
+
   /// Accumulated wall seconds per phase since construction.
   const std::array<double, static_cast<int>(Phase::count)>& phase_times() const { return phase_times_; }
 
@@ -217,6 +224,7 @@ class FluidSolver {
   void solve_pressure(StepReport& rep);                 // pressure_solve.cpp, step 10
   void momentum(Real dt);                               // momentum.cpp, steps 11-12
   void relax_velocity(Real dt);                         // relaxation.cpp: (3.101) on u_{n+1}
+  void apply_momentum_sources(Real dt);                 // momentum_source.cpp: appendix I's source on u_{n+1}
   void relax_sources();                                 // relaxation.cpp: (3.101) on the pressure source, b_target = 0
   void advect(Real dt);                                 // advection.cpp, step 13
   void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
@@ -265,6 +273,7 @@ class FluidSolver {
   std::vector<Body> bodies_;
   std::vector<RelaxationZone<Dim>> relaxation_zones_;
   std::vector<Inlet<Dim>> inlets_;
+  std::vector<MomentumSource<Dim>> momentum_sources_;
   std::vector<Index> body_of_patch_;                       // -1: a fixed patch
   std::vector<BodyMotion<Dim, Real>> wall_motion_;          // per patch: the motion its boundary points get
   std::vector<RigidTransform<Dim, Real>> previous_pose_;    // per patch: its transform at the step's start
