@@ -233,10 +233,8 @@ void bind(py::module_& m, const std::string& suffix) {
           py::arg("name"), py::arg("centre"), py::arg("direction"), py::arg("width"), py::arg("gravity"),
           py::arg("ramp"), py::arg("amplitude"), py::arg("omega"), py::arg("phase"),
           "Choi & Yoon's internal wavemaker (momentum_source.hpp, appendix I): components D_j, omega_j, eps_j")
-      .def("inlet_lanes", [](const S& s, Index k) {
-            const auto& in = s.inlets().at(static_cast<std::size_t>(k));
-            return py::make_tuple(in.lanes.size(), in.created);
-          }, py::arg("inlet"), "(lanes, points made so far) of an inlet")
+      .def("inlet_lanes", [](const S& s, Index k) { return s.inlets().at(static_cast<std::size_t>(k)).lanes.size(); },
+           py::arg("inlet"), "The number of lanes an inlet makes points along (inlet.hpp)")
       .def_property_readonly("rest_density", &S::rest_density)
       .def_property_readonly("wall_weight", &S::wall_weight)
       .def(

@@ -433,6 +433,16 @@ class Simulation:
     def steps(self) -> int:
         return self._solver.steps
 
+    @property
+    def points_removed(self) -> int:
+        """Fluid points removed since the start (left the domain, behind an open boundary or inlet)."""
+        return int(self._solver.total_removed)
+
+    @property
+    def points_created(self) -> int:
+        """Fluid points the inlets have made since the start."""
+        return int(self._solver.total_created)
+
     def state(self) -> dict:
         """Copies of the last step's points, fluid first then boundary points: position, velocity,
         acceleration, pressure, kind (see KINDS) and fluid_size."""

@@ -69,7 +69,7 @@ def test_still_water_at_an_inlet_stays_still():
     raw.pop("relaxation_zones")
     sim = gw.Simulation(**raw)
     sim.run(progress=False)
-    assert sim._solver.total_created == 0 and sim._solver.total_removed == 0
+    assert sim.points_created == 0 and sim.points_removed == 0
     assert np.abs(sim.velocities).max() < 1e-4  # measured 1.4e-5 m/s after 3 s
     # the PBD volumes next to the open ends, where the row outside is left out, count a little large
     assert abs(sim.log["volume"][-1] / sim.initial_volume - 1) < 5e-3
@@ -80,7 +80,7 @@ def test_an_inlet_makes_the_far_fields_volume_flux():
     # points (10 lanes at 50 mm under 0.5 m, 0.2 m/s), the last row of each lane possibly still behind
     sim = gw.Simulation(**channel(end_time=4.0))
     sim.run(progress=False)
-    made = sim._solver.total_created
+    made = sim.points_created
     assert abs(made - 0.2 * 0.5 * 4.0 / 0.05 ** 2) <= 10, made
     assert made == int(np.sum(sim.log["created"]))
 

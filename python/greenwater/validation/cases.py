@@ -1218,7 +1218,7 @@ def main(argv=None) -> int:
             else:
                 records.append(floating_box(out))
         elif name == "wave_tank":
-            for file in ("case_inlet.json", "case.json", "case_flap.json"):
+            for file in ("case_inlet.json", "case.json", "case_flap.json", "case_source.json"):
                 records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else
                                wave_tank(out, file=file))
         elif name == "lng_tank":  # the file's 10 mm for 30 s; quick: 20 mm for two periods
