@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -128,7 +129,7 @@ void FluidSolver<Dim, Real, B>::prescribe_inflow(Real dt) {
 /// After the step's advection and clean-up: each lane's candidate moves with the far field's
 /// normal velocity at its place and the step's midpoint; one that crossed the plane becomes a
 /// fluid point with the far field's velocity, acceleration and pressure at t + dt when it lies
-/// below the far field's surface (its cell's centre under eta) and no fluid point is within
+/// below the far field's surface (its cell's centre under eta), at most a spacing above the fluid next to it, and no fluid point is within
 /// Delta / 2. The new points are appended to the fluid points.
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
@@ -156,7 +157,22 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
         const Vec<Dim, double> x = at(s);
         const double eta = in.field ? in.field->elevation(local(x), t) : 0.0;
         bool free = x[Dim - 1] - in.field_origin[Dim - 1] < eta;
-        for (const auto& y : near) free &= (y - x).squaredNorm() >= 0.25 * d * d;
+        // not more than a spacing above the fluid next to it: where the computed surface lags the far
+        // field's, a point made higher would start alone in the air (one such point, launched at
+        // 37 m/s, ended a 40 mm irregular-wave run after 270 s)
+        double top = -std::numeric_limits<double>::infinity();
+        for (const auto& y : near) {
+          free &= (y - x).squaredNorm() >= 0.25 * d * d;
+          Vec<Dim, double> across = y - x;
+          across[Dim - 1] = 0;
+          if (across.squaredNorm() <= 2.25 * d * d) top = std::max(top, y[Dim - 1]);
+        }
+        for (std::size_t k = own; k < x_new.size(); ++k) {
+          Vec<Dim, double> across = x_new[k].template cast<double>() - x;
+          across[Dim - 1] = 0;
+          if (across.squaredNorm() <= 2.25 * d * d) top = std::max(top, double(x_new[k][Dim - 1]));
+        }
+        if (std::isfinite(top)) free &= x[Dim - 1] <= top + d;
         for (std::size_t k = own; k < x_new.size() && free; ++k) free &= (x_new[k].template cast<double>() - x).squaredNorm() >= 0.25 * d * d;
         if (free) {
           const waves::Vec3d xl = local(x);

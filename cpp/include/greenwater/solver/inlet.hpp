@@ -9,7 +9,8 @@
 // plane, in phase with the fluid points next to it at the start. Each lane holds its next
 // candidate point, s behind the plane (0 < s <= Delta); the candidate moves with the far field's
 // normal velocity, and once it has crossed the plane it becomes a fluid point (if it lies below
-// the far field's surface and no fluid point is within Delta / 2 of it) and the lane's next
+// the far field's surface, at most Delta above the fluid next to it, and no fluid point is within
+// Delta / 2 of it) and the lane's next
 // candidate starts Delta behind it. The volume the new points hold is evened out by the
 // position-based volume conservation (§3.8.3), as the thesis does. In outflow the candidate
 // falls back to at most Delta behind the plane (the fluid that leaves is discarded).
