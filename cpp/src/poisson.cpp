@@ -304,7 +304,9 @@ PoissonOperator<Dim, Real, B>::PoissonOperator(Operators<Dim, Real>& ops, Poisso
       const Index p = bc_.parent[i];
       const double d = double((x[p] - x[i]).norm());
       const double a = k == BoundaryCondition::robin ? double(bc_.alpha[i]) : 0.0;
-      if (options_.neumann == NeumannForm::linear_extrapolation) {
+      if (!bc_.two_point.empty() && bc_.two_point[i]) {  // (3.17): the parent's coefficient 1
+        shift[i] = Real(-(1.0 + a * d + eps));
+      } else if (options_.neumann == NeumannForm::linear_extrapolation) {
         shift[i] = Real(-(1.0 + a * d / 2.0 + eps));
         parent_vector_[i] = (b_l_[p] * bc_.normal[i]) * Real(0.5 * d * double(inv_omega_l_[p]));
       } else {
@@ -582,7 +584,9 @@ void PoissonOperator<Dim, Real, B>::right_hand_side(const Real* values, Real* b)
     } else {
       const Index p = bc_.parent[i];
       const double d = double((x[p] - x[i]).norm());
-      if (options_.neumann == NeumannForm::linear_extrapolation) {
+      if (!bc_.two_point.empty() && bc_.two_point[i]) {  // (3.17)
+        b[i] = Real(-d * double(values[i]));
+      } else if (options_.neumann == NeumannForm::linear_extrapolation) {
         b[i] = Real(-0.5 * d * double(values[i]));
       } else {  // (3.59): -d (q - lambda_L r_w lap_p), r_w = d / 2, lap_p = f_p / beta_p
         // a blended parent keeps its interior equation with weight 1 - w

@@ -88,6 +88,10 @@ struct PoissonBoundary {
   // the parent's Laplacian, fading with the parent's own equation. Empty: none.
   std::vector<Real> pull;
   std::vector<Real> pull_value;
+  // Neumann rows that are the two-point difference (u_b - u_p) / |x_b - x_p| (3.17) whatever the
+  // operator's Neumann form: the open boundaries' and inlets' rows, whose parents near a free surface
+  // have too few neighbours for the Taylor or second-order terms. Empty: none.
+  std::vector<std::uint8_t> two_point;
 };
 
 template <int Dim, class Real>

@@ -117,8 +117,9 @@ void FluidSolver<Dim, Real, B>::generate_boundary_points() {
   for (const auto& [p, i] : visits) {
       for (int k = 0; k < Dim; ++k) {
       const CP& c = hits[p][static_cast<std::size_t>(k * nf + i)];
-      // a point (almost) on the wall gives no usable one-sided difference (3.58): no projection
-      if (!c.found() || c.distance < Real(0.05) * delta_) continue;
+      // a point (almost) on the wall gives no usable one-sided difference (3.58): no projection;
+      // an open boundary's or inlet's point is a spacing behind its parent whatever its distance
+      if (!c.found() || (c.distance < Real(0.05) * delta_ && !walls_[p].crossable())) continue;
       const Real apart = walls_[p].crossable() ? Real(0.75) * delta_ : merge;
       bool near = false;
       for (int o = 0; o < (Dim == 2 ? 9 : 27) && !near; ++o) {

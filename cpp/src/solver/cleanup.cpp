@@ -1,6 +1,8 @@
 // Step 15 of §4.1: points that left the domain, or whose state is not finite, are removed.
 #include "greenwater/solver/fluid_solver.hpp"
 
+#include "greenwater/kernels/neighbour_loop.hpp"
+#include "greenwater/operators_impl.hpp"
 #include "solver_internal.hpp"
 #include "../instantiation_backend.hpp"
 
@@ -21,9 +23,30 @@ Index FluidSolver<Dim, Real, B>::remove_outside() {
                    Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(3) * delta_);
     // an inlet keeps the points within Delta/2 behind it: the points it makes start on its plane,
     // and the volume conservation may push one back a little
+    // (but not a free-surface point or one with fewer than two fluid neighbours within 1.5 Delta:
+    // alone behind the inlet, with only its own boundary point near, its pressure row came out at
+    // 80 kPa and launched it, docs/decisions/030-inlets.md)
     const Real margin = walls_[p].inlet ? Real(0.5) * delta_ : Real(0);
-    for (Index i = 0; i < n_fluid_; ++i)
-      if (c[static_cast<std::size_t>(i)].found() && c[static_cast<std::size_t>(i)].signed_distance > margin) behind[i] = 1;
+    const NeighbourView nb = state_.operators->neighbours_view();
+    const Real close2 = Real(2.25) * delta_ * delta_;
+    for (Index i = 0; i < n_fluid_; ++i) {
+      const auto& ci = c[static_cast<std::size_t>(i)];
+      if (!ci.found() || !(ci.signed_distance > 0)) continue;
+      if (ci.signed_distance > margin) {
+        behind[i] = 1;
+        continue;
+      }
+      if (i < static_cast<Index>(free_surface_.size()) && free_surface_[i]) {
+        behind[i] = 1;
+        continue;
+      }
+      int near = 0;
+      if (i < nb.rows)
+        for_each_neighbour_index(nb, i, [&](Index, Index j) {
+          if (j < n_fluid_ && j != i && (cloud_.position[j] - cloud_.position[i]).squaredNorm() < close2) ++near;
+        });
+      if (near < 2) behind[i] = 1;
+    }
   }
   std::vector<Index> keep;
   keep.reserve(static_cast<std::size_t>(n_fluid_));

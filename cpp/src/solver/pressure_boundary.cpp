@@ -32,6 +32,13 @@ void FluidSolver<Dim, Real, B>::pressure_boundary_conditions() {
                                             state_.divergence_gradient.data(), state_.viscous.data(), gravity_, rho, nu,
                                             lambda_b, state_.boundary.kind.data(), state_.boundary.normal.data(),
                                             state_.boundary.parent.data(), state_.values.data()});
+  // open boundaries and inlets: the thesis's simple difference (3.17) between b and its parent
+  // (§3.9.2-3.9.3); the Taylor row's Laplacian and the second-order curvature at a parent near the
+  // free surface behind an inlet, with a handful of neighbours, gave a row of 150 kPa and launched
+  // a point (docs/decisions/030-inlets.md)
+  state_.boundary.two_point.assign(static_cast<std::size_t>(n), 0);
+  for (Index k = nf; k < n; ++k)
+    if (cloud_.kind[k] == PointKind::open || cloud_.kind[k] == PointKind::inlet) state_.boundary.two_point[k] = 1;
 }
 
 #define GW_INSTANTIATE(D, R) template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::pressure_boundary_conditions();
