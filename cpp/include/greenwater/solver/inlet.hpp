@@ -3,7 +3,8 @@
 // (the Dirichlet condition (2.26)) and acceleration (the pressure's Neumann row (2.30) then holds
 // the far field's pressure gradient; for a current or a wave's vertical section it is the zero
 // normal gradient of (2.28) plus the flow's own acceleration). Points that leave through it are
-// removed; new fluid points enter through it.
+// removed (more than Delta/2 behind it, or at once when they are free-surface or lone points);
+// new fluid points enter through it.
 //
 // Where points enter: the patch is covered by lanes, one per lattice site of spacing Delta on its
 // plane, in phase with the fluid points next to it at the start. Each lane holds its next
