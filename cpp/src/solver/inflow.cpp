@@ -129,8 +129,9 @@ void FluidSolver<Dim, Real, B>::prescribe_inflow(Real dt) {
 /// After the step's advection and clean-up: each lane's candidate moves with the far field's
 /// normal velocity at its place and the step's midpoint; one that crossed the plane becomes a
 /// fluid point with the far field's velocity, acceleration and pressure at t + dt when it lies
-/// below the far field's surface (its cell's centre under eta), at most a spacing above the fluid next to it, and no fluid point is within
-/// Delta / 2. The new points are appended to the fluid points.
+/// below the far field's surface (its cell's centre under eta), at most a spacing above the fluid
+/// next to it, and no fluid point is within Delta / 2. The new points are appended to the fluid
+/// points.
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
   const double t = time_ + double(dt), tm = time_ + 0.5 * double(dt);
@@ -158,8 +159,7 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
         const double eta = in.field ? in.field->elevation(local(x), t) : 0.0;
         bool free = x[Dim - 1] - in.field_origin[Dim - 1] < eta;
         // not more than a spacing above the fluid next to it: where the computed surface lags the far
-        // field's, a point made higher would start alone in the air (one such point, launched at
-        // 37 m/s, ended a 40 mm irregular-wave run after 270 s)
+        // field's, a point made higher would start alone in the air
         double top = -std::numeric_limits<double>::infinity();
         for (const auto& y : near) {
           free &= (y - x).squaredNorm() >= 0.25 * d * d;
