@@ -360,14 +360,7 @@ class Simulation:
         axis, side = OUTER_FACES[outer]
         field, kind, shift = None, "far_field", [0.0] * d
         if isinstance(target, waves.WaveField):
-            if still_water_level is None:
-                raise ValueError("a wave target needs still_water_level (the case's vertical coordinate of the "
-                                 "still-water level)")
-            field = target._field
-            shift = [*(list(np.atleast_1d(origin).astype(float)) if origin is not None else [0.0] * (d - 1)),
-                     float(still_water_level)]
-            if len(shift) != d:
-                raise ValueError(f"origin must have {d - 1} horizontal coordinate(s)")
+            field, shift = target._field, self._field_origin(still_water_level, origin)
         elif target == "outgoing":
             kind = "outgoing"
         elif target != "still":
@@ -380,6 +373,19 @@ class Simulation:
         self.relaxation_zones[name] = {"min": lo.tolist(), "max": hi.tolist(), "outer": outer,
                                        "target": target if isinstance(target, str) else "waves",
                                        "weighting": weighting, "beta": float(beta), "rate": rate}
+
+    def _field_origin(self, still_water_level, origin) -> list:
+        """The case point a far field's origin sits at: (origin's horizontal coordinates [0], the
+        still-water level), which relaxation zones and inlets subtract before evaluating it."""
+        d = self.dimensions
+        if still_water_level is None:
+            raise ValueError("a wave target needs still_water_level (the case's vertical coordinate of the "
+                             "still-water level)")
+        shift = [*(list(np.atleast_1d(origin).astype(float)) if origin is not None else [0.0] * (d - 1)),
+                 float(still_water_level)]
+        if len(shift) != d:
+            raise ValueError(f"origin must have {d - 1} horizontal coordinate(s)")
+        return shift
 
     def add_momentum_source(self, name: str, centre, width: float, wave, ramp: float = 0.0) -> None:
         """Choi & Yoon's internal wavemaker (thesis appendix I): a horizontal momentum source over the
@@ -413,14 +419,7 @@ class Simulation:
         if target is not None:
             if not isinstance(target, waves.WaveField):
                 raise ValueError(f"target must be a greenwater.waves wave or current, or None, got {target!r}")
-            if still_water_level is None:
-                raise ValueError("a far field needs still_water_level (the case's vertical coordinate of the "
-                                 "still-water level)")
-            field = target._field
-            shift = [*(list(np.atleast_1d(origin).astype(float)) if origin is not None else [0.0] * (d - 1)),
-                     float(still_water_level)]
-            if len(shift) != d:
-                raise ValueError(f"origin must have {d - 1} horizontal coordinate(s)")
+            field, shift = target._field, self._field_origin(still_water_level, origin)
         self._solver.add_inlet(self._solid_index[patch], field, shift)
         self.inlets[patch] = target
 
