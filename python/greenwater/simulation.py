@@ -229,12 +229,6 @@ class Simulation:
             # without a force: the wedge's speed at 5 mm is 0.69 m/s RMS off the experiment without
             # the source, 0.13 with it (docs/decisions/028-density-source-with-bodies.md)
             core_settings["density_source"] = 0.01
-        if (any(b.get("wavemaker") for b in c["bodies"].values()) and c["reordering"]["density_correction"] == "auto"
-                and "density_correction" not in core_settings):
-            # "auto" with a wavemaker: no density correction (the source keeps the density); with
-            # it the waves of the 40 mm wave tank were 9 % (piston) and 12 % (flap) low, without it
-            # +2 % and -7.5 % (docs/decisions/028-density-source-with-bodies.md)
-            core_settings["density_correction"] = 0.0
         self._solver = build(solver_settings(c, core_settings))
         if (c["divergence_damping"]["sound_speed"] == "auto" and "sound_speed" not in core_settings
                 and body_sound_speed > self._solver.settings.sound_speed):

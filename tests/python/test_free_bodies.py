@@ -168,14 +168,16 @@ def test_a_body_in_the_fluid_turns_the_density_source_on():
     assert gw.Simulation(given, name="box").settings.density_source == 0.0  # a value given is kept
 
 
-def test_a_wavemaker_turns_the_density_correction_off():
+def test_a_wavemaker_keeps_the_density_correction_and_gets_the_source():
+    # without the correction the surface layer of a wave tank loosens: the probes read the mean level
+    # 11 cm high while the water's mass puts it 4 cm low (docs/decisions/031-density-correction-with-waves.md)
     raw = tank()
     del raw["patches"]["box"]
     raw["fluid"]["flood_points"] = [[0.6, 0.1]]
     raw["patches"]["piston"] = {"type": "solid", "geometry": "polyline", "points": [[0.2, 0.0], [0.2, 0.6]],
                                 "wavemaker": {"type": "piston", "height": 0.02, "period": 1.2, "depth": 0.3}}
     st = gw.Simulation(raw, name="piston").settings
-    assert st.density_correction == 0.0 and st.density_source == pytest.approx(0.01)
+    assert st.density_correction == 1.0 and st.density_source == pytest.approx(0.01)
 
 
 @pytest.mark.validation

@@ -367,3 +367,20 @@ def test_numerical_wave_tank_makes_the_target_wave():
         assert h == pytest.approx(wm["height"], rel=0.3), x
     assert sim._solver.total_removed == 0
     assert abs(sim.fluid_volume() / sim.initial_volume - 1) < 0.01
+
+
+def test_the_wave_tanks_surface_keeps_its_density(tmp_path):
+    """The piston tank at 40 mm over its 15 periods: the level and height the probes read (the top
+    point) agree with those of the water's mass in a strip at each probe, so the surface layer has
+    not loosened. Measured with the defaults: probes +1.8 cm, mass -0.6 cm, heights -12.3 / -13.8 %;
+    without the density correction +10.9 / -3.9 cm and -2.8 / -17.9 %
+    (docs/decisions/031-density-correction-with-waves.md)."""
+    from greenwater.validation import cases
+
+    rec = cases.wave_tank(tmp_path, spacing=0.04, until=24.0, file="case.json")
+    assert rec["stopped"] is None
+    assert rec["probe_level_mean_m"] - rec["mass_level_mean_m"] < 0.06, rec
+    assert abs(rec["mass_level_mean_m"]) < 0.02, rec
+    assert abs(rec["height_deviation_mean"] - rec["mass_height_deviation_mean"]) < 0.06, rec
+    assert rec["mass_height_deviation_mean"] > -0.2, rec
+    assert rec["volume_drift_max"] < 0.01

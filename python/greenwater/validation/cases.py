@@ -897,26 +897,47 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         c_fenton = math.nan
     tag = f"wave_tank_{wm['type']}_{1000 * spacing:g}mm{tag_suffix}"
     sim = _simulation(case, tag)
-    wall, stopped = _run(sim, "wave tank", until=until, output=out / tag)
+    xs = np.array([w[0] for w in case["wave_probes"]])
+    still = case["patches"]["water"]["points"][0][1]
+    # The elevation from the water's mass as well: the fluid points in a strip of width w about each
+    # probe, N Delta^2 / w above the floor. A probe reads the top point, so a surface layer that
+    # loosens (points spread apart) reads as a higher surface; the mass does not.
+    w_col = max(0.3, 6 * spacing)
+    col_t, col_n = [], []
+
+    def count_columns(sim, row):
+        x = np.sort(sim.positions[:, 0])
+        col_t.append(sim.time)
+        col_n.append(np.searchsorted(x, xs + w_col / 2) - np.searchsorted(x, xs - w_col / 2))
+
+    wall, stopped = _run(sim, "wave tank", until=until, output=out / tag, callback=count_columns)
     p = sim.probes
     t = np.asarray(p["time"], float)
-    xs = np.array([w[0] for w in case["wave_probes"]])
     names = sim.wave_probe_names
-    still = case["patches"]["water"]["points"][0][1]
+    col_t = np.asarray(col_t, float)
+    col_eta = np.asarray(col_n, float).reshape(len(col_t), len(xs)) * spacing ** 2 / w_col - still
+    # a travelling wave averaged over the strip keeps sinc(pi w / lambda) of its first harmonic
     ramp = wm["ramp"] * T
     # the height as twice the first harmonic (a probe's elevation is the top point + Delta/2, so its
     # max - min over a period also picks up a point's worth of noise), and crest to trough
-    heights, crest_trough = [], []
-    for x, n in zip(xs, names):
+    heights, crest_trough, mass_heights, mass_levels = [], [], [], []
+    sinc = math.sin(math.pi * w_col / lam) / (math.pi * w_col / lam)
+    for j, (x, n) in enumerate(zip(xs, names)):
         start = ramp + x / cg + 2 * T  # after the front and the ramp
         periods = math.floor((t[-1] - start) / T)
         e = np.asarray(p[n], float)
         heights.append(harmonic_height(t, e, T, start, start + periods * T) if periods >= 2 else math.nan)
         crest_trough.append(wave_height(t, e, start=start, end=start + periods * T, period=T) if periods >= 2
                             else math.nan)
+        mass_heights.append(harmonic_height(col_t, col_eta[:, j], T, start, start + periods * T) / sinc
+                            if periods >= 2 else math.nan)
+        mass_levels.append(float(np.mean(col_eta[col_t >= t[-1] - 6 * T, j])))
     heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
+    mass_heights, mass_levels = np.asarray(mass_heights), np.asarray(mass_levels)
     span = (xs >= x_from) & (xs <= x_from + 2 * lam) & np.isfinite(heights)
     dev = heights[span] / H - 1
+    mass_dev = mass_heights[span & np.isfinite(mass_heights)] / H - 1
+    level_span = (xs >= x_from) & (xs <= x_from + 2 * lam)
     # phase speed: the first harmonic's phase along the span's probes, over the last six periods
     first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
     late = (t[-1] - 6 * T, t[-1])
@@ -945,6 +966,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     order = np.argsort(xs)
     ax.plot(xs[order], heights[order] / H, "o-", ms=3, label=f"greenwater Δ = {1000 * spacing:g} mm (first harmonic)")
     ax.plot(xs[order], crest_trough[order] / H, ".", ms=3, color="0.5", label="crest to trough")
+    ax.plot(xs[order], mass_heights[order] / H, "s--", ms=3, lw=0.8, color="C1", label="from the mass in a strip")
     ax.axhspan(0.95, 1.05, color="0.9", label="±5 %")
     ax.axhline(1.0, color="k", lw=0.8, ls="--", label="target (far field)" if gen else "target (Biesel stroke)")
     ax.axvspan(x_from, x_from + 2 * lam, color="C2", alpha=0.08, label="two wavelengths")
@@ -974,6 +996,13 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
                     height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
                     crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
+                    mass_height_deviation_mean=float(np.mean(mass_dev)) if len(mass_dev) else math.nan,
+                    mass_height_deviation_max=float(np.max(np.abs(mass_dev))) if len(mass_dev) else math.nan,
+                    # the mean level over the last six periods at the probes of the two wavelengths,
+                    # from the water's mass and as the probes read it (above it where the surface loosens)
+                    mass_level_mean_m=float(np.mean(mass_levels[level_span])),
+                    probe_level_mean_m=float(np.mean([np.mean(np.asarray(p[names[i]], float)[t >= t[-1] - 6 * T])
+                                                      for i in np.flatnonzero(level_span)]) - still),
                     phase_speed_m_s=speed, phase_speed_theory_m_s=c,
                     phase_speed_error=speed / c - 1 if np.isfinite(speed) else math.nan,
                     phase_speed_fenton_m_s=c_fenton,
@@ -981,6 +1010,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     reflection_coefficient=refl,
                     volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
                     heights_m={f"{x:g}": float(h) for x, h in zip(xs, heights)},
+                    mass_heights_m={f"{x:g}": float(h) for x, h in zip(xs, mass_heights)},
                     stopped=stopped, time_reached_s=sim.time)
 
 
