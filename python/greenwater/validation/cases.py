@@ -916,11 +916,11 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     names = sim.wave_probe_names
     col_t = np.asarray(col_t, float)
     col_eta = np.asarray(col_n, float).reshape(len(col_t), len(xs)) * spacing ** 2 / w_col - still
-    # a travelling wave averaged over the strip keeps sinc(pi w / lambda) of its first harmonic
     ramp = wm["ramp"] * T
     # the height as twice the first harmonic (a probe's elevation is the top point + Delta/2, so its
     # max - min over a period also picks up a point's worth of noise), and crest to trough
     heights, crest_trough, mass_heights, mass_levels = [], [], [], []
+    # a travelling wave averaged over the strip keeps sinc(pi w / lambda) of its first harmonic
     sinc = math.sin(math.pi * w_col / lam) / (math.pi * w_col / lam)
     for j, (x, n) in enumerate(zip(xs, names)):
         start = ramp + x / cg + 2 * T  # after the front and the ramp
@@ -934,10 +934,10 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         mass_levels.append(float(np.mean(col_eta[col_t >= t[-1] - 6 * T, j])))
     heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
     mass_heights, mass_levels = np.asarray(mass_heights), np.asarray(mass_levels)
-    span = (xs >= x_from) & (xs <= x_from + 2 * lam) & np.isfinite(heights)
+    level_span = (xs >= x_from) & (xs <= x_from + 2 * lam)  # the two wavelengths' probes
+    span = level_span & np.isfinite(heights)  # ... with a measured height
     dev = heights[span] / H - 1
     mass_dev = mass_heights[span & np.isfinite(mass_heights)] / H - 1
-    level_span = (xs >= x_from) & (xs <= x_from + 2 * lam)
     # phase speed: the first harmonic's phase along the span's probes, over the last six periods
     first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
     late = (t[-1] - 6 * T, t[-1])
