@@ -117,6 +117,7 @@ void bind_settings(py::module_& m) {
   field(c, names, "wall_clearance", &S::wall_clearance);
   field(c, names, "pbd_iterations", &S::pbd_iterations);
   field(c, names, "pbd_radius", &S::pbd_radius);
+  field(c, names, "pbd_min_pair", &S::pbd_min_pair);
   field(c, names, "compression", &S::compression);
   field(c, names, "pbd_relaxation", &S::pbd_relaxation);
   field(c, names, "pbd_velocity", &S::pbd_velocity);

@@ -75,6 +75,8 @@ resolution.spacing                 point spacing, > 0 (required)
 resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 5 [2.4]
 reordering.iterations              PBD iterations, integer, 0 <= x <= 1000 [7]
 reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
+reordering.min_pair_distance       fluid pairs closer than this are pushed apart by the PBD, units of
+                                   spacing, 0 <= x < 1; 0 turns it off [0]
 reordering.compression             allowed compression factor, > 0 [1.0]
 reordering.velocity                what the PBD correction dx does to a point's velocity: "keep"
                                    (nothing), "take_back" (a correction against the motion removes
@@ -87,8 +89,8 @@ reordering.two_sided               the density constraint also corrects expansio
 reordering.density_correction      fraction of the density error taken out per step by a global,
                                    position-only correction (a solve on the pressure operator;
                                    moves points, leaves velocity alone), 0 <= x <= 1, or "auto": 1
-                                   with a free surface, 0 confined or with a wavemaker ["auto";
-                                   docs/decisions/026-position-only-density-correction.md, 028-density-source-with-bodies.md]
+                                   with a free surface, 0 confined ["auto";
+                                   docs/decisions/026-position-only-density-correction.md, 031-density-correction-with-waves.md]
 free_surface.detect                false for a confined flow without free surface (all-Neumann pressure
                                    equation, thesis §5.2) [true]
 free_surface.threshold             lambda_FS of eq. (3.47), 0 < x < 1 [0.5; see free_surface.cpp]
@@ -264,7 +266,7 @@ CASE_DEFAULTS = {
                               ("mode", "fixed", "cfl", "min_distance", "wall_pairs", "max", "initial", "viscous")},
     "domain": {"min": None, "max": None},
     "resolution": {"spacing": REQUIRED, "compact_radius": _N("resolution", "compact_radius")},
-    "reordering": {k: _N("reordering", k) for k in ("iterations", "radius", "compression", "velocity", "two_sided",
+    "reordering": {k: _N("reordering", k) for k in ("iterations", "radius", "min_pair_distance", "compression", "velocity", "two_sided",
                                                               "density_correction")},
     "free_surface": {k: _N("free_surface", k) for k in ("detect", "threshold", "scan_radius")},
     "divergence_damping": {k: _N("divergence_damping", k) for k in
@@ -584,6 +586,7 @@ class _Validator:
         case["reordering"], _ = self.section("reordering", raw.get("reordering", {}), {
             "iterations": lambda p, x: self.number(p, x, ge=0, le=1000, integer=True),
             "radius": lambda p, x: self.number(p, x, gt=1, unit="units of spacing"),
+            "min_pair_distance": lambda p, x: self.number(p, x, ge=0, lt=1, unit="units of spacing"),
             "compression": lambda p, x: self.number(p, x, gt=0),
             "velocity": lambda p, x: self.choice(p, x, ("keep", "take_back", "projection")),
             "two_sided": lambda p, x: self.boolean(p, x),

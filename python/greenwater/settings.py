@@ -86,6 +86,7 @@ CASE_FIELDS: dict[tuple, Field] = {
     ("free_surface", "scan_radius"): Field("scan_radius"),
     ("reordering", "iterations"): Field("pbd_iterations"),
     ("reordering", "radius"): Field("pbd_radius"),
+    ("reordering", "min_pair_distance"): Field("pbd_min_pair"),
     ("reordering", "compression"): Field("compression"),
     ("reordering", "velocity"): Field("pbd_velocity", *_by_name(_core.PbdVelocity)),
     ("reordering", "two_sided"): Field("pbd_two_sided"),

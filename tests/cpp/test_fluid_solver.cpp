@@ -89,6 +89,31 @@ TEST(PositionBasedDynamics, TwoSidedConstraintContractsAnExpandedBulk) {
   EXPECT_GT(rho[a] / s.rest_density, 0.8);
 }
 
+TEST(PositionBasedDynamics, CloseFluidPairIsHeldApart) {
+  // Two lone points 0.3 Delta apart read as far below rest density, so the one-sided density
+  // constraint leaves them alone; the pair constraint moves each by half the overlap, to exactly
+  // min_pair apart along their line, and leaves a pair already farther apart where it is.
+  const double d = 0.1, h = 1.6 * d;
+  PbdSettings<2, double> s;
+  s.radius = h;
+  s.spacing = d;
+  s.rest_density = pbd_rest_density<2, double>(d, h);
+  s.iterations = 1;
+  s.min_pair = 0.7 * d;
+  std::vector<V2> fluid{V2(0.0, 0.0), V2(0.3 * d * 0.6, 0.3 * d * 0.8)};
+  pbd_correct<2, double>(fluid, {}, s);
+  EXPECT_NEAR((fluid[1] - fluid[0]).norm(), 0.7 * d, 1e-12);
+  EXPECT_NEAR((fluid[0] + fluid[1]).x(), 0.3 * d * 0.6, 1e-12);  // the centre stays
+  EXPECT_NEAR((fluid[1] - fluid[0]).x() / (fluid[1] - fluid[0]).norm(), 0.6, 1e-12);
+  std::vector<V2> far{V2(0.0, 0.0), V2(0.8 * d, 0.0)};
+  pbd_correct<2, double>(far, {}, s);
+  EXPECT_NEAR((far[1] - far[0]).norm(), 0.8 * d, 1e-12);
+  // wall points are not held at min_pair: a first layer sits Delta/2 from its wall row
+  std::vector<V2> one{V2(0.0, 0.5 * d)};
+  pbd_correct<2, double>(one, {V2(0.0, 0.0)}, s);
+  EXPECT_NEAR(one[0].y(), 0.5 * d, 1e-12);
+}
+
 struct Tank {
   std::vector<Patch<2, double>> solids;
   std::vector<V2> points;

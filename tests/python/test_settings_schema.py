@@ -50,6 +50,7 @@ ALTERNATIVES = {
     ("resolution", "compact_radius"): 3.0,
     ("reordering", "iterations"): 3,
     ("reordering", "radius"): 2.0,
+    ("reordering", "min_pair_distance"): 0.6,
     ("reordering", "compression"): 0.9,
     ("reordering", "velocity"): "take_back",
     ("reordering", "two_sided"): True,

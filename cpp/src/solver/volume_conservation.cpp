@@ -26,6 +26,7 @@ void FluidSolver<Dim, Real, B>::conserve_volume(Real dt) {
     if (cloud_.kind[k] != PointKind::open && cloud_.kind[k] != PointKind::inlet) walls.push_back(cloud_.position[k]);
   PbdSettings<Dim, Real> ps;
   ps.radius = Real(st.pbd_radius) * delta_;
+  ps.min_pair = Real(st.pbd_min_pair) * delta_;
   ps.spacing = delta_;
   ps.compression = Real(st.compression);
   ps.relaxation = Real(st.pbd_relaxation);

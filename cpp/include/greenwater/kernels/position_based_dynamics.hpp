@@ -92,11 +92,14 @@ struct PbdConstraintKernel {
 };
 
 /// (3.98): dx_i = sum_j (lambda_i + lambda_j) grad_i W_ij / rho_rest, at most max_step long.
+/// With min_pair > 0 a fluid pair closer than min_pair is also pushed apart, each point by half
+/// the overlap (a distance constraint of position-based dynamics): the density alone dilutes one
+/// close pair among all the neighbours of a wide kernel.
 template <int Dim, class Real>
 struct PbdDisplacementKernel {
   using V = Vec<Dim, Real>;
   PbdCloud<Dim, Real> c;
-  Real inv_rest, max_step;
+  Real inv_rest, max_step, min_pair;
   const Real* lambda;
   const Real* pair_factor;
   V* displacement;
@@ -104,7 +107,12 @@ struct PbdDisplacementKernel {
   GW_HOST_DEVICE void operator()(Index i) const {
     V d = V::Zero();
     for_each_neighbour_index(c.nb, i, [&](Index k, Index j) {
-      d += (lambda[i] + lambda[j]) * pair_factor[k] * (c.x[i] - c.x[j]) * inv_rest;
+      const V x_ij = c.x[i] - c.x[j];
+      d += (lambda[i] + lambda[j]) * pair_factor[k] * x_ij * inv_rest;
+      if (min_pair > 0 && j < c.fluid_count) {
+        const Real r = x_ij.norm();
+        if (r < min_pair && r > Real(0)) d += Real(0.5) * (min_pair - r) / r * x_ij;
+      }
     });
     const Real len = d.norm();
     if (len > max_step) d *= max_step / len;

@@ -32,6 +32,7 @@ struct PbdSettings {
   Real rest_density = 1;
   Real wall_weight = 1;
   Real max_step = 0;      // largest correction per iteration (0: Delta / 4)
+  Real min_pair = 0;      // fluid pairs closer than this are pushed apart (0: none)
   const std::uint8_t* two_sided = nullptr;  // per fluid point: correct expansion too (nullptr: none)
 };
 
