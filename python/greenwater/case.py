@@ -74,9 +74,10 @@ domain.min, domain.max             d-vectors, min < max; points outside are remo
 resolution.spacing                 point spacing, > 0 (required)
 resolution.compact_radius          neighbour radius, units of spacing, 1 < x <= 5 [2.4]
 reordering.iterations              PBD iterations, integer, 0 <= x <= 1000 [7]
-reordering.radius                  PBD neighbour radius, units of spacing, > 1 [1.6]
+reordering.radius                  PBD neighbour radius, units of spacing, > 1 [2.0;
+                                   docs/decisions/032-wide-pbd-radius-with-pairs-held-apart.md]
 reordering.min_pair_distance       fluid pairs closer than this are pushed apart by the PBD, units of
-                                   spacing, 0 <= x < 1; 0 turns it off [0]
+                                   spacing, 0 <= x < 1; 0 turns it off [0.6; decision 032]
 reordering.compression             allowed compression factor, > 0 [1.0]
 reordering.velocity                what the PBD correction dx does to a point's velocity: "keep"
                                    (nothing), "take_back" (a correction against the motion removes

@@ -75,7 +75,7 @@ def test_minimal_2d_case_gets_every_default():
         "mode": "adaptive", "fixed": None, "cfl": 1.8, "min_distance": 0.4, "wall_pairs": False, "max": None, "initial": None, "viscous": 0.25}}
     assert c["domain"] == {"min": None, "max": None}
     assert c["resolution"] == {"spacing": 0.01, "compact_radius": 2.4}
-    assert c["reordering"] == {"iterations": 7, "radius": 1.6, "min_pair_distance": 0.0, "compression": 1.0, "velocity": "keep", "two_sided": False,
+    assert c["reordering"] == {"iterations": 7, "radius": 2.0, "min_pair_distance": 0.6, "compression": 1.0, "velocity": "keep", "two_sided": False,
                                 "density_correction": "auto"}
     assert c["free_surface"] == {"detect": True, "threshold": 0.5, "scan_radius": 0.8}
     assert c["divergence_damping"] == {"lambda_c": 1.0, "c_min": 0.3, "lambda_b": 0.25, "wall_layers": 1.0, "density_source": "auto",

@@ -56,7 +56,7 @@ void FluidSolver<Dim, Real, B>::pressure_sources(Real dt) {
   }
   // The position-only correction's rows (DensityErrorSourceKernel skipping wall neighbourhoods), solved after the
   // pressure (solve_pressure) and applied by advect(). rho_i is the Wendland sum over the
-  // operators' neighbourhood h, not the PBD's h_P = 1.6 Delta: so narrow a sum reads a disordered
+  // operators' neighbourhood h, not a PBD-sized radius (decision 026 measured h_P = 1.6 Delta): so narrow a sum reads a disordered
   // cloud as compressed, and a correction that removes that bias each step pushes the dam-break
   // front ahead (measured, docs/decisions/026-position-only-density-correction.md).
   state_.density_values.clear();

@@ -142,8 +142,8 @@ struct SolverSettings {
 
   // ---- position-based volume conservation (§3.8.3) ----
   int pbd_iterations = 7;
-  double pbd_radius = 1.6;          // h_P / Delta
-  double pbd_min_pair = 0;          // fluid pairs closer than this (units of Delta) pushed apart; 0: none
+  double pbd_radius = 2.0;          // h_P / Delta (decision 032)
+  double pbd_min_pair = 0.6;        // fluid pairs closer than this (units of Delta) pushed apart; 0: none (decision 032)
   double compression = 1.0;
   double pbd_relaxation = 1e-5;     // eps_P of (3.96), in units of 1/Delta^2
   PbdVelocity pbd_velocity = PbdVelocity::keep;  // what the correction does to the velocity (volume_conservation.cpp)
