@@ -90,14 +90,15 @@ TEST(PositionBasedDynamics, TwoSidedConstraintContractsAnExpandedBulk) {
 }
 
 TEST(PositionBasedDynamics, CloseFluidPairIsHeldApart) {
-  // Two lone points 0.3 Delta apart read as far below rest density, so the one-sided density
-  // constraint leaves them alone; the pair constraint moves each by half the overlap, to exactly
-  // min_pair apart along their line, and leaves a pair already farther apart where it is.
+  // With the density constraint out of play (a compression of 100 is never reached) the pair
+  // constraint moves each point of a pair 0.3 Delta apart by half the overlap, to exactly min_pair
+  // apart along their line, and leaves a pair already farther apart where it is.
   const double d = 0.1, h = 1.6 * d;
   PbdSettings<2, double> s;
   s.radius = h;
   s.spacing = d;
   s.rest_density = pbd_rest_density<2, double>(d, h);
+  s.compression = 100;
   s.iterations = 1;
   s.min_pair = 0.7 * d;
   std::vector<V2> fluid{V2(0.0, 0.0), V2(0.3 * d * 0.6, 0.3 * d * 0.8)};
@@ -210,6 +211,10 @@ double hydrostatic_error(const std::string& positive_stencil) {
   SolverSettings s;
   s.spacing = d;
   s.positive_stencil = parse_positive_stencil(positive_stencil);
+  // the PBD at h_P = 1.6 Delta leaves the lattice exactly at rest; at the default 2 Delta it reads
+  // the tank's corners as compressed and moves their points in the first step (5.7e-4 of rho g H)
+  s.pbd_radius = 1.6;
+  s.pbd_min_pair = 0;
   FluidSolver<2, double> solver(s, t.solids, {WallCondition<2, double>{}}, t.points, V2::Zero());
   solver.step();
   const auto& c = solver.cloud();
