@@ -235,6 +235,19 @@ void bind(py::module_& m, const std::string& suffix) {
           "Choi & Yoon's internal wavemaker (momentum_source.hpp, appendix I): components D_j, omega_j, eps_j")
       .def("inlet_lanes", [](const S& s, Index k) { return s.inlets().at(static_cast<std::size_t>(k)).lanes.size(); },
            py::arg("inlet"), "The number of lanes an inlet makes points along (inlet.hpp)")
+      .def(
+          "inlet_ledger",
+          [](const S& s, Index k) {
+            const auto& in = s.inlets().at(static_cast<std::size_t>(k));
+            py::dict d;
+            d["created"] = in.created;
+            d["removed"] = in.removed;
+            d["flux_points"] = in.flux;
+            return d;
+          },
+          py::arg("inlet"),
+          "An inlet's ledger (inlet.hpp): the points it made, the points removed behind it, and the far field's "
+          "inflow through its submerged lanes so far, in points")
       .def_property_readonly("rest_density", &S::rest_density)
       .def_property_readonly("wall_weight", &S::wall_weight)
       .def(

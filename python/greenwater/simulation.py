@@ -281,6 +281,7 @@ class Simulation:
                 raise CaseError([f"relaxation_zones.{zname}: {e}"]) from None
         #: the inlets by patch name (§3.9.2): the far field they impose
         self.inlets = {}
+        self._inlet_index = {}
         self._solid_index = solid_index
         for pname, spec in c["patches"].items():
             if spec["type"] == "inlet":
@@ -414,8 +415,18 @@ class Simulation:
             if not isinstance(target, waves.WaveField):
                 raise ValueError(f"target must be a greenwater.waves wave or current, or None, got {target!r}")
             field, shift = target._field, self._field_origin(still_water_level, origin)
-        self._solver.add_inlet(self._solid_index[patch], field, shift)
+        self._inlet_index[patch] = int(self._solver.add_inlet(self._solid_index[patch], field, shift))
         self.inlets[patch] = target
+
+    def inlet_ledger(self, patch: str) -> dict:
+        """The inlet ``patch``'s ledger (cpp/include/greenwater/solver/inlet.hpp): ``created`` (the
+        points it made), ``removed`` (the points removed behind it) and ``far_field_inflow`` (the far
+        field's flux through its submerged lanes so far, in points). created - removed follows
+        far_field_inflow to within a point or two wherever the fluid next to the plane has room."""
+        if patch not in self._inlet_index:
+            raise ValueError(f"patch {patch!r} is not an inlet (inlets: {sorted(self._inlet_index) or 'none'})")
+        L = self._solver.inlet_ledger(self._inlet_index[patch])
+        return {"created": int(L["created"]), "removed": int(L["removed"]), "far_field_inflow": float(L["flux_points"])}
 
     # ---- state ------------------------------------------------------------------------------------------
     @property
@@ -755,6 +766,7 @@ class Simulation:
             "volume_drift_max": float(np.max(np.abs(vol / self.initial_volume - 1))) if len(vol) else 0.0,
             "points_removed": int(self._solver.total_removed),
             "points_created": int(self._solver.total_created),
+            "inlets": {name: self.inlet_ledger(name) for name in self._inlet_index},
             "krylov_iterations_mean": float(np.mean(self.log["iterations"])) if steps else 0.0,
             "threads": _core.openmp_threads(),
             "sound_speed": float(self.sound_speed),

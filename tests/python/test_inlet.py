@@ -104,6 +104,10 @@ def test_an_inlet_and_a_relaxation_zone_make_the_target_wave(tmp_path):
     near = [rec["heights_m"][x] for x in ("1", "1.5", "2", "2.5")]
     assert all(abs(h / rec["target_height_m"] - 1) < 0.1 for h in near), near
     assert rec["volume_drift_max"] < 0.02
+    # the inlet's ledger: the points it made less those removed behind it follow the far field's
+    # inflow (measured at 12 s: 30 points out against the far field's 9.8; 37 against 9.2 with
+    # the lanes alone, and that gap grows: 1.5 % of the points over 24 s)
+    assert abs(rec["inlet_net_points"] - rec["inlet_far_field_points"]) < 25, rec
     assert rec["stopped"] is None
     assert (tmp_path / "wave_tank_inlet.png").stat().st_size > 0
 

@@ -16,6 +16,7 @@ using detail::compact;
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::remove_outside() {
   std::vector<std::uint8_t> behind(static_cast<std::size_t>(n_fluid_), 0);
+  std::vector<Index> removed_by(patches_.size(), 0);  // per patch, for the inlets' ledgers
   for (std::size_t p = 0; p < patches_.size(); ++p) {
     if (!walls_[p].crossable()) continue;
     std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
@@ -31,23 +32,23 @@ Index FluidSolver<Dim, Real, B>::remove_outside() {
     const Real close2 = Real(2.25) * delta_ * delta_;
     for (Index i = 0; i < n_fluid_; ++i) {
       const auto& ci = c[static_cast<std::size_t>(i)];
-      if (!ci.found() || !(ci.signed_distance > 0)) continue;
-      if (ci.signed_distance > margin) {
-        behind[i] = 1;
-        continue;
+      if (behind[i] || !ci.found() || !(ci.signed_distance > 0)) continue;
+      bool out = ci.signed_distance > margin || (i < static_cast<Index>(free_surface_.size()) && free_surface_[i]);
+      if (!out) {
+        int near = 0;
+        if (i < nb.rows)
+          for_each_neighbour_index(nb, i, [&](Index, Index j) {
+            if (j < n_fluid_ && j != i && (cloud_.position[j] - cloud_.position[i]).squaredNorm() < close2) ++near;
+          });
+        out = near < 2;
       }
-      if (i < static_cast<Index>(free_surface_.size()) && free_surface_[i]) {
+      if (out) {
         behind[i] = 1;
-        continue;
+        ++removed_by[p];
       }
-      int near = 0;
-      if (i < nb.rows)
-        for_each_neighbour_index(nb, i, [&](Index, Index j) {
-          if (j < n_fluid_ && j != i && (cloud_.position[j] - cloud_.position[i]).squaredNorm() < close2) ++near;
-        });
-      if (near < 2) behind[i] = 1;
     }
   }
+  for (auto& in : inlets_) in.removed += removed_by[static_cast<std::size_t>(in.patch)];
   std::vector<Index> keep;
   keep.reserve(static_cast<std::size_t>(n_fluid_));
   for (Index i = 0; i < n_fluid_; ++i) {

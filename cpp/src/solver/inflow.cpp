@@ -130,7 +130,9 @@ void FluidSolver<Dim, Real, B>::prescribe_inflow(Real dt) {
 /// normal velocity at its place and the step's midpoint; one that crossed the plane becomes a
 /// fluid point with the far field's velocity, acceleration and pressure at t + dt when it lies
 /// below the far field's surface (its cell's centre under eta), at most a spacing above the fluid
-/// next to it, and no fluid point is within Delta / 2. The new points are appended to the fluid
+/// next to it, and no fluid point is within Delta / 2. Then the ledger (inlet.hpp): while the far
+/// field's inflow is a whole point ahead of the points made less those removed, a point is made on
+/// the next submerged lane with inflow that has room. The new points are appended to the fluid
 /// points.
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
@@ -148,44 +150,65 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
     for (Index i = 0; i < n_fluid_; ++i)
       if (c[static_cast<std::size_t>(i)].found()) near.push_back(cloud_.position[i].template cast<double>());
     const std::size_t own = x_new.size();
+    auto local = [&](const Vec<Dim, double>& x) { return waves::at_point<Dim>(x - in.field_origin); };
+    auto below_surface = [&](const Vec<Dim, double>& x, double when) {
+      const double eta = in.field ? in.field->elevation(local(x), when) : 0.0;
+      return x[Dim - 1] - in.field_origin[Dim - 1] < eta;
+    };
+    // Room for a point at x: no fluid or new point within `clearance`, and not more than a spacing
+    // above the fluid next to it (where the computed surface lags the far field's, a point made
+    // higher would start alone in the air).
+    auto room = [&](const Vec<Dim, double>& x, double clearance) {
+      const double c2 = clearance * clearance;
+      double top = -std::numeric_limits<double>::infinity();
+      auto look = [&](const Vec<Dim, double>& y) {
+        Vec<Dim, double> across = y - x;
+        const bool clear = across.squaredNorm() >= c2;
+        across[Dim - 1] = 0;
+        if (across.squaredNorm() <= 2.25 * d * d) top = std::max(top, y[Dim - 1]);
+        return clear;
+      };
+      bool ok = true;
+      for (const auto& y : near) ok &= look(y);
+      for (std::size_t k = own; k < x_new.size(); ++k) ok &= look(x_new[k].template cast<double>());
+      return ok && !(std::isfinite(top) && x[Dim - 1] > top + d);
+    };
+    auto make = [&](const Vec<Dim, double>& x) {
+      const waves::Vec3d xl = local(x);
+      x_new.push_back(x.template cast<Real>());
+      u_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->velocity(xl, t)) : VecT::Zero());
+      a_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->acceleration(xl, t)) : VecT::Zero());
+      const double dyn = in.field ? in.field->dynamic_pressure(xl, t) : 0.0;  // p / rho + g z
+      p_new.push_back(Real(std::max(0.0, rho * (dyn - g * xl[2]))));
+      ++in.created;
+    };
+    std::vector<std::uint8_t> inflow(in.lanes.size(), 0);  // submerged lanes the far field flows in through
+    double pending = 0;  // the inflow the submerged lanes' candidates hold that is not yet a point
     for (std::size_t l = 0; l < in.lanes.size(); ++l) {
       double& s = in.behind[l];
       auto at = [&](double behind) { return Vec<Dim, double>(in.lanes[l] - behind * in.normal); };
-      auto local = [&](const Vec<Dim, double>& x) { return waves::at_point<Dim>(x - in.field_origin); };
       const double un = in.field ? far_field_vector<Dim, double>(in.field->velocity(local(at(s)), tm)).dot(in.normal) : 0.0;
       s -= un * double(dt);
+      // the ledger's flux: the far field's normal velocity on the lane's site, where it is under water
+      if (in.field && below_surface(in.lanes[l], tm)) {
+        const double un_site = far_field_vector<Dim, double>(in.field->velocity(local(in.lanes[l]), tm)).dot(in.normal);
+        in.flux += un_site * double(dt) / d;
+        inflow[l] = un_site > 0;
+      }
       for (int guard = 0; s <= 0 && guard < 8; ++guard) {
         const Vec<Dim, double> x = at(s);
-        const double eta = in.field ? in.field->elevation(local(x), t) : 0.0;
-        bool free = x[Dim - 1] - in.field_origin[Dim - 1] < eta;
-        // not more than a spacing above the fluid next to it: where the computed surface lags the far
-        // field's, a point made higher would start alone in the air
-        double top = -std::numeric_limits<double>::infinity();
-        for (const auto& y : near) {
-          free &= (y - x).squaredNorm() >= 0.25 * d * d;
-          Vec<Dim, double> across = y - x;
-          across[Dim - 1] = 0;
-          if (across.squaredNorm() <= 2.25 * d * d) top = std::max(top, y[Dim - 1]);
-        }
-        for (std::size_t k = own; k < x_new.size(); ++k) {
-          Vec<Dim, double> across = x_new[k].template cast<double>() - x;
-          across[Dim - 1] = 0;
-          if (across.squaredNorm() <= 2.25 * d * d) top = std::max(top, double(x_new[k][Dim - 1]));
-        }
-        if (std::isfinite(top)) free &= x[Dim - 1] <= top + d;
-        for (std::size_t k = own; k < x_new.size() && free; ++k) free &= (x_new[k].template cast<double>() - x).squaredNorm() >= 0.25 * d * d;
-        if (free) {
-          const waves::Vec3d xl = local(x);
-          x_new.push_back(x.template cast<Real>());
-          u_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->velocity(xl, t)) : VecT::Zero());
-          a_new.push_back(in.field ? far_field_vector<Dim, Real>(in.field->acceleration(xl, t)) : VecT::Zero());
-          const double dyn = in.field ? in.field->dynamic_pressure(xl, t) : 0.0;  // p / rho + g z
-          p_new.push_back(Real(std::max(0.0, rho * (dyn - g * xl[2]))));
-          ++in.created;
-        }
+        if (below_surface(x, t) && room(x, 0.5 * d)) make(x);
         s += d;
       }
       s = std::min(s, d);  // in outflow the candidate stays at most Delta behind
+      if (in.field && below_surface(in.lanes[l], tm)) pending += std::clamp((d - s) / d, 0.0, 1.0);
+    }
+    // the ledger: points short of the far field's inflow, made where a submerged inflow lane has room
+    const std::size_t lanes = in.lanes.size();
+    for (std::size_t tried = 0; tried < lanes && in.flux - double(in.created - in.removed) - pending >= 1.0; ++tried) {
+      const std::size_t l = in.next_lane++ % lanes;
+      const Vec<Dim, double> x = in.lanes[l] + 0.25 * d * in.normal;
+      if (inflow[l] && below_surface(x, t) && room(x, 0.5 * d)) make(x);
     }
   }
   const Index added = static_cast<Index>(x_new.size());

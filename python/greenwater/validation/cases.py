@@ -992,6 +992,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     fig.tight_layout()
     fig.savefig(out / f"wave_tank_{wm['type']}{tag_suffix}.png", dpi=130)
     plt.close(fig)
+    ledgers = [sim.inlet_ledger(name) for name in sim.inlets]
     return _figures(f"wave tank {wm['type']} Δ={1000 * spacing:g}mm{tag_suffix}", sim, wall, target_height_m=H,
                     height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
                     height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
@@ -1011,6 +1012,9 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
                     volume_drift_max=float(np.max(np.abs(vol / sim.initial_volume - 1))) if len(vol) else 0.0,
                     heights_m={f"{x:g}": float(h) for x, h in zip(xs, heights)},
                     mass_heights_m={f"{x:g}": float(h) for x, h in zip(xs, mass_heights)},
+                    # the inlet's net points (made less removed) against the far field's inflow
+                    inlet_net_points=sum(L["created"] - L["removed"] for L in ledgers),
+                    inlet_far_field_points=sum(L["far_field_inflow"] for L in ledgers),
                     stopped=stopped, time_reached_s=sim.time)
 
 

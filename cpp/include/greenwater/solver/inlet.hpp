@@ -15,6 +15,16 @@
 // candidate starts Delta behind it. The volume the new points hold is evened out by the
 // position-based volume conservation (§3.8.3), as the thesis does. In outflow the candidate
 // falls back to at most Delta behind the plane (the fluid that leaves is discarded).
+//
+// The inlet keeps a ledger: the far field's flux through the submerged lanes, in points
+// (sum of u_n dt / Delta), against the points it made less the points removed behind it. The
+// lanes alone lose fluid (measured: 1.5 % of the wave tank's points over 24 s,
+// docs/decisions/033-inlet-ledger.md): the position corrections spread the fluid next to the plane, the part spread
+// behind it is removed, and nothing brings it back. Where the ledger is a whole point short (less
+// the inflow the lanes' candidates hold and will make, (Delta - s) / Delta each), a
+// point is made on a submerged lane's site just inside the plane where no fluid point is within
+// Delta / 2, as for the lanes' own points: the position corrections spread the fluid so that no wider gap
+// opens next to the plane (measured).
 #pragma once
 
 #include <memory>
@@ -37,6 +47,9 @@ struct Inlet {
   std::vector<Vec<Dim, double>> lanes;             // lattice sites on the plane
   std::vector<double> behind;                      // per lane: how far behind the plane its candidate is
   Index created = 0;                               // fluid points made so far
+  Index removed = 0;                               // fluid points removed behind it so far
+  double flux = 0;                                 // the far field's inflow so far, in points (the ledger)
+  std::size_t next_lane = 0;                       // where the ledger's next search for room starts
 };
 
 }  // namespace gw
