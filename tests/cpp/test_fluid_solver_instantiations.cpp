@@ -86,7 +86,7 @@ TYPED_TEST(FluidSolverInstantiation, StillWaterIsHydrostatic) {
     for (Index i = 0; i < solver.fluid_size(); ++i)
       worst = std::max(worst, std::abs(double(c.pressure[i]) - 1000 * 9.81 * (depth - double(c.position[i][Dim - 1]))));
     const bool single = std::is_same_v<Real, float>;
-    const double tolerance = source ? (single && Dim == 3 ? 8e-3 : 2e-3) : 1e-3;
+    const double tolerance = source ? (single && Dim == 3 ? 8e-3 : 2e-3) : single ? 1e-3 : 5e-4;
     EXPECT_LT(worst / rgh, tolerance) << (source ? "with" : "without") << " the density-error source";
     EXPECT_LT(r.max_speed, (source && single ? 6e-3 : 1e-3) * std::sqrt(9.81 * depth));
     EXPECT_EQ(solver.total_removed(), 0);

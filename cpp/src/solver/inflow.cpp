@@ -190,7 +190,8 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
       const double un = in.field ? far_field_vector<Dim, double>(in.field->velocity(local(at(s)), tm)).dot(in.normal) : 0.0;
       s -= un * double(dt);
       // the ledger's flux: the far field's normal velocity on the lane's site, where it is under water
-      if (in.field && below_surface(in.lanes[l], tm)) {
+      const bool submerged = in.field && below_surface(in.lanes[l], tm);
+      if (submerged) {
         const double un_site = far_field_vector<Dim, double>(in.field->velocity(local(in.lanes[l]), tm)).dot(in.normal);
         in.flux += un_site * double(dt) / d;
         inflow[l] = un_site > 0;
@@ -201,7 +202,7 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
         s += d;
       }
       s = std::min(s, d);  // in outflow the candidate stays at most Delta behind
-      if (in.field && below_surface(in.lanes[l], tm)) pending += std::clamp((d - s) / d, 0.0, 1.0);
+      if (submerged) pending += std::clamp((d - s) / d, 0.0, 1.0);
     }
     // the ledger: points short of the far field's inflow, made where a submerged inflow lane has room
     const std::size_t lanes = in.lanes.size();
