@@ -3,7 +3,11 @@ spacings (points per wave height H/Delta), and where the step's time goes (the p
 bodies = the wavemaker, relaxation in momentum). A short run from rest: the first ``until``
 seconds (the wave train ramps up over two periods).
 
-    python research/wave_tank_cost.py [--spacings 0.04 0.02 0.01] [--until 1.6]
+    python research/wave_tank_cost.py [--file case_inlet.json] [--spacings 0.04 0.02 0.01 0.0055] [--until 1.6]
+
+``--file``: the case of cases/wave_tank_2d (case.json: the piston; case_inlet.json: the inlet and
+its generating zone; case_flap.json; case_source.json). The wave's height for H/Delta is the
+wavemaker's target, or the far field's for the inlet.
 """
 from __future__ import annotations
 
@@ -19,14 +23,27 @@ import greenwater as gw
 CASE = Path(__file__).resolve().parents[1] / "cases" / "wave_tank_2d"
 
 
+def _wave(case: dict) -> dict:
+    """The generated wave's height and period: a wavemaker's target or the waves section's."""
+    for patch in case["patches"].values():
+        if "wavemaker" in patch:
+            return patch["wavemaker"]
+    for source in case.get("momentum_sources", {}).values():
+        if "height" in source:
+            return source
+    waves = case["waves"]
+    return next(iter(waves.values())) if "height" not in waves else waves
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--spacings", type=float, nargs="+", default=[0.04, 0.02, 0.01])
     ap.add_argument("--until", type=float, default=1.6)
+    ap.add_argument("--file", default="case.json")
     a = ap.parse_args()
-    with open(CASE / "case.json", encoding="utf-8") as f:
+    with open(CASE / a.file, encoding="utf-8") as f:
         base = json.load(f)
-    wm = base["patches"]["piston"]["wavemaker"]
+    wm = _wave(base)
     for dx in a.spacings:
         case = json.loads(json.dumps(base))
         case["resolution"]["spacing"] = dx

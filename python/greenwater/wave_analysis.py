@@ -127,7 +127,9 @@ def harmonic_height(t, eta, period: float, start: float, end: float, harmonics: 
     """Twice the first harmonic's amplitude (m) of a record over [start, end], from a least-squares
     fit of a mean and ``harmonics`` harmonics of 1 / period: the height of a linear or Stokes
     second-order wave (whose second harmonic moves crest and trough alike), insensitive to the
-    sampling noise of a probe that max - min picks up."""
+    sampling noise of a probe that max - min picks up. A steeper wave's third harmonic raises
+    crest to trough above it: compare with the target's own first harmonic (Fenton's at
+    H / lambda = 0.059: 0.979 H)."""
     t = np.asarray(t, float)
     e = np.asarray(eta, float)
     w = (t >= start) & (t <= end) & np.isfinite(e)

@@ -934,10 +934,19 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
         mass_levels.append(float(np.mean(col_eta[col_t >= t[-1] - 6 * T, j])))
     heights, crest_trough = np.asarray(heights), np.asarray(crest_trough)
     mass_heights, mass_levels = np.asarray(mass_heights), np.asarray(mass_levels)
+    # The first harmonics are compared with the target's first harmonic: H for the linear targets
+    # (Biesel's stroke, the Airy wave of the momentum source), 2 |a1| of the far field's elevation for
+    # an inlet's nonlinear wave (Fenton's at H = 0.2196 m: 0.979 H, its third harmonic raising the
+    # crest and the trough's depth); crest to trough is compared with H.
+    H1 = H
+    if sim.far_field is not None:
+        tt = ramp + np.linspace(0.0, 2 * T, 801)
+        eta_target = np.array([float(sim.far_field.elevation([x_from, 0.0], ti)) for ti in tt])
+        H1 = harmonic_height(tt, eta_target, T, tt[0], tt[-1], harmonics=8)
     level_span = (xs >= x_from) & (xs <= x_from + 2 * lam)  # the two wavelengths' probes
     span = level_span & np.isfinite(heights)  # ... with a measured height
-    dev = heights[span] / H - 1
-    mass_dev = mass_heights[span & np.isfinite(mass_heights)] / H - 1
+    dev = heights[span] / H1 - 1
+    mass_dev = mass_heights[span & np.isfinite(mass_heights)] / H1 - 1
     # phase speed: the first harmonic's phase along the span's probes, over the last six periods
     first, last = np.flatnonzero(span)[[0, -1]] if span.any() else (0, 0)
     late = (t[-1] - 6 * T, t[-1])
@@ -964,9 +973,9 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     vol = np.asarray(sim.log["volume"], float)
     fig, (ax, ax2, ax3) = plt.subplots(3, 1, figsize=(6.4, 7.5))
     order = np.argsort(xs)
-    ax.plot(xs[order], heights[order] / H, "o-", ms=3, label=f"greenwater Δ = {1000 * spacing:g} mm (first harmonic)")
-    ax.plot(xs[order], crest_trough[order] / H, ".", ms=3, color="0.5", label="crest to trough")
-    ax.plot(xs[order], mass_heights[order] / H, "s--", ms=3, lw=0.8, color="C1", label="from the mass in a strip")
+    ax.plot(xs[order], heights[order] / H1, "o-", ms=3, label=f"greenwater Δ = {1000 * spacing:g} mm (first harmonic)")
+    ax.plot(xs[order], crest_trough[order] / H, ".", ms=3, color="0.5", label="crest to trough (against H)")
+    ax.plot(xs[order], mass_heights[order] / H1, "s--", ms=3, lw=0.8, color="C1", label="from the mass in a strip")
     ax.axhspan(0.95, 1.05, color="0.9", label="±5 %")
     ax.axhline(1.0, color="k", lw=0.8, ls="--", label="target (far field)" if gen else "target (Biesel stroke)")
     ax.axvspan(x_from, x_from + 2 * lam, color="C2", alpha=0.08, label="two wavelengths")
@@ -976,7 +985,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     ax.axvline(zone, color="C3", lw=0.8, label="absorbing zone")
     ax.set_ylim(0, 1.5)
     ax.set_xlabel("x [m]")
-    ax.set_ylabel("H / H_target")
+    ax.set_ylabel("first harmonic / target's" if H1 != H else "H / H_target")
     ax.legend(fontsize=7, ncol=2)
     for n, x in ((names[first], xs[first]), (names[last], xs[last])):
         ax2.plot(t, np.asarray(p[n], float) - still, lw=0.8, label=f"x = {x:g} m")
@@ -994,6 +1003,7 @@ def wave_tank(out: Path, spacing: float = 0.02, until: float = 24.0, file: str =
     plt.close(fig)
     ledgers = [sim.inlet_ledger(name) for name in sim.inlets]
     return _figures(f"wave tank {wm['type']} Δ={1000 * spacing:g}mm{tag_suffix}", sim, wall, target_height_m=H,
+                    target_first_harmonic_height_m=H1,
                     height_deviation_max=float(np.max(np.abs(dev))) if len(dev) else math.nan,
                     height_deviation_mean=float(np.mean(dev)) if len(dev) else math.nan,
                     crest_trough_deviation_mean=float(np.nanmean(crest_trough[span] / H - 1)) if span.any() else math.nan,
