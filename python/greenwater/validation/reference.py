@@ -7,7 +7,8 @@ stable sort: some digitised curves are not in time order and contain vertical se
 whose points keep their order in the file), in the units stated by each docstring.
 
 The folder is found by :func:`reference_dir`: the environment variable
-``GREENWATER_REFERENCE_DIR``, else ``<repository root>/../shared/reference``.
+``GREENWATER_REFERENCE_DIR``, else ``<repository root>/../shared/reference``, else the copy the
+repository carries, ``<repository root>/cases/reference_data`` (a clone on its own).
 
 Datasets:
 
@@ -129,7 +130,8 @@ def reference_dir() -> Path:
     In order of preference: the folder named by the environment variable
     ``GREENWATER_REFERENCE_DIR``; ``<repo root>/../shared/reference`` where the repository
     root is the nearest folder holding ``pyproject.toml`` above the current working
-    directory; the same above this module's file. The first that is an existing directory
+    directory, then the repository's own copy ``<repo root>/cases/reference_data``; the same
+    above this module's file. The first that is an existing directory
     wins.
 
     Raises:
@@ -150,13 +152,14 @@ def reference_dir() -> Path:
         if root is None:
             looked.append(f"no pyproject.toml above the {label} {start}")
             continue
-        candidate = (root.parent / "shared" / "reference").resolve()
-        if candidate in seen:
-            continue
-        seen.add(candidate)
-        if candidate.is_dir():
-            return candidate
-        looked.append(f"{candidate} (repository root {root} found from the {label}; missing)")
+        # the shared folder beside the repository, else the copy the repository carries
+        for candidate in ((root.parent / "shared" / "reference").resolve(), (root / "cases" / "reference_data").resolve()):
+            if candidate in seen:
+                continue
+            seen.add(candidate)
+            if candidate.is_dir():
+                return candidate
+            looked.append(f"{candidate} (repository root {root} found from the {label}; missing)")
     raise FileNotFoundError(
         "greenwater reference data not found; looked at: " + "; ".join(looked)
         + f". Set {ENV_VAR} to the folder holding the reference CSVs (shared/reference)."
