@@ -59,6 +59,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("greenwater: interrupted", file=sys.stderr)
         return 130
+    except FileNotFoundError as e:  # a file the run needs is missing (its message names it and where it looked)
+        if os.environ.get("GREENWATER_DEBUG"):
+            raise
+        print(f"greenwater: error: {e}", file=sys.stderr)
+        return 2
     except Exception as e:  # noqa: BLE001 - the last line of defence: one message, never a traceback
         if os.environ.get("GREENWATER_DEBUG"):
             raise
