@@ -242,12 +242,13 @@ void bind(py::module_& m, const std::string& suffix) {
             py::dict d;
             d["created"] = in.created;
             d["removed"] = in.removed;
+            d["withheld"] = in.withheld;
             d["flux_points"] = in.flux;
             return d;
           },
           py::arg("inlet"),
-          "An inlet's ledger (inlet.hpp): the points it made, the points removed behind it, and the far field's "
-          "inflow through its submerged lanes so far, in points")
+          "An inlet's ledger (inlet.hpp): the points it made, the points removed behind it, the lane points "
+          "withheld while it was ahead, and the far field's inflow through its submerged lanes so far, in points")
       .def_property_readonly("rest_density", &S::rest_density)
       .def_property_readonly("wall_weight", &S::wall_weight)
       .def(

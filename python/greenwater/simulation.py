@@ -420,13 +420,15 @@ class Simulation:
 
     def inlet_ledger(self, patch: str) -> dict:
         """The inlet ``patch``'s ledger (cpp/include/greenwater/solver/inlet.hpp): ``created`` (the
-        points it made), ``removed`` (the points removed behind it) and ``far_field_inflow`` (the far
-        field's flux through its submerged lanes so far, in points). created - removed follows
+        points it made), ``removed`` (the points removed behind it), ``withheld`` (lane points not made
+        while created - removed was a whole point ahead) and ``far_field_inflow`` (the far field's
+        flux through its submerged lanes so far, in points). created - removed follows
         far_field_inflow to within a point or two wherever the fluid next to the plane has room."""
         if patch not in self._inlet_index:
             raise ValueError(f"patch {patch!r} is not an inlet (inlets: {sorted(self._inlet_index) or 'none'})")
         L = self._solver.inlet_ledger(self._inlet_index[patch])
-        return {"created": int(L["created"]), "removed": int(L["removed"]), "far_field_inflow": float(L["flux_points"])}
+        return {"created": int(L["created"]), "removed": int(L["removed"]), "withheld": int(L["withheld"]),
+                "far_field_inflow": float(L["flux_points"])}
 
     # ---- state ------------------------------------------------------------------------------------------
     @property

@@ -63,6 +63,47 @@ TEST(PositionBasedDynamics, CompressedCloudExpands) {
   EXPECT_LT(rho[6 * 12 + 6] / s.rest_density, 1.25);
 }
 
+TEST(PositionBasedDynamics, FixedFluidBeyondAPlaneCompletesTheDensity) {
+  // A lattice whose first column sits Delta/2 right of the plane x = 0, compressed to 0.97 Delta
+  // (fluid pressed against an inlet). Alone, its first column reads a deficit (no fluid beyond
+  // the plane) and the corrections of the columns behind push it across the plane. With the
+  // lattice continued beyond the plane as fixed fluid (an inlet's far field) it reads the bulk's
+  // density, and the fixed points push back: it moves 60 % as far towards the plane.
+  const double d = 0.1, h = 2.0 * d, c = 0.97 * d;
+  std::vector<V2> fluid;
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 10; ++i) fluid.push_back(V2(0.5 * d + i * c, (j + 0.5) * c));
+  std::vector<V2> below, beyond;  // fixed fluid under the block (both runs), and beyond the plane
+  for (int j = -4; j < 0; ++j)
+    for (int i = 0; i < 10; ++i) below.push_back(V2(0.5 * d + i * c, (j + 0.5) * c));
+  beyond = below;
+  for (int j = -4; j < 16; ++j)
+    for (int i = 0; i < 3; ++i) beyond.push_back(V2(-0.5 * d - i * c, (j + 0.5) * c));
+  PbdSettings<2, double> s;
+  s.radius = h;
+  s.spacing = d;
+  s.rest_density = pbd_rest_density<2, double>(d, h);
+  s.iterations = 5;
+  auto first_column_shift = [&](const std::vector<V2>& x) {
+    double m = 0;
+    for (int j = 2; j < 10; ++j) m += x[j * 10][0] - fluid[j * 10][0];
+    return m / 8;
+  };
+  auto run = [&](const std::vector<V2>& fixed, std::vector<V2>& x) {
+    PbdSettings<2, double> sf = s;
+    sf.fixed_fluid = fixed.data();
+    sf.fixed_fluid_count = static_cast<Index>(fixed.size());
+    return pbd_correct<2, double>(x, {}, sf);
+  };
+  auto alone = fluid, with = fluid;
+  const auto rho_alone = run(below, alone), rho_with = run(beyond, with);
+  const std::size_t first = 5 * 10, bulk = 5 * 10 + 5;  // row 5: the first column and the middle
+  EXPECT_LT(rho_alone[first] / rho_alone[bulk], 0.92);        // measured 0.88
+  EXPECT_NEAR(rho_with[first] / rho_with[bulk], 1.0, 0.04);  // measured 1.02
+  EXPECT_LT(first_column_shift(alone), -0.1 * d);             // measured -0.148 Delta
+  EXPECT_GT(first_column_shift(with), 0.75 * first_column_shift(alone));  // measured -0.089 Delta
+}
+
 TEST(PositionBasedDynamics, TwoSidedConstraintContractsAnExpandedBulk) {
   // A lattice expanded to 1.1 Delta: the clamped constraint leaves it alone, the two-sided one
   // (flagged away from the edges, as the solver flags points with no free surface near) pulls

@@ -100,16 +100,18 @@ def test_current_through_a_channel_balances_its_fluxes(tmp_path):
 def test_an_inlet_and_a_relaxation_zone_make_the_target_wave(tmp_path):
     # the inlet wave tank at 40 mm (H / Delta = 5.5) to 12 s: in the generating zone the wave's first
     # harmonic is the far field's within 10 % (measured against H -1 to -7 % at 1-2.5 m; Fenton's first
-    # harmonic is 0.979 H); the volume stays within 2 %
+    # harmonic is 0.979 H); the volume stays within 1 % (measured 0.47 % to 24 s)
     rec = cases.wave_tank(tmp_path, spacing=0.04, until=12.0, file="case_inlet.json")
     assert abs(rec["target_first_harmonic_height_m"] / rec["target_height_m"] - 0.979) < 0.002, rec
     near = [rec["heights_m"][x] for x in ("1", "1.5", "2", "2.5")]
     assert all(abs(h / rec["target_first_harmonic_height_m"] - 1) < 0.1 for h in near), near
-    assert rec["volume_drift_max"] < 0.02
-    # the inlet's ledger: the points it made less those removed behind it follow the far field's
-    # inflow (measured at 12 s: 30 points out against the far field's 9.8; 37 against 9.2 with
-    # the lanes alone, and that gap grows: 1.5 % of the points over 24 s)
-    assert abs(rec["inlet_net_points"] - rec["inlet_far_field_points"]) < 25, rec
+    assert rec["volume_drift_max"] < 0.01
+    # the inlet's ledger, both ways, with the far field's fluid behind the plane in the PBD density:
+    # the points it made less those removed behind it follow the far field's inflow to within what
+    # the lanes' candidates hold at that instant (up to half a point per submerged lane, 25 lanes
+    # here). Measured at 12 s: 4 out against the far field's 9.8 (at 24 s 15 against 14.1); with
+    # the one-sided ledger 30 against 9.8, and growing (docs/decisions/035-the-far-fields-fluid-beyond-an-inlet.md)
+    assert abs(rec["inlet_net_points"] - rec["inlet_far_field_points"]) < 12, rec
     assert rec["stopped"] is None
     assert (tmp_path / "wave_tank_inlet.png").stat().st_size > 0
 

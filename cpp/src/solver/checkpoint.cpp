@@ -147,17 +147,17 @@ void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
   a.scalar("dt_previous", dt_previous_);
   a.scalar("steps", steps_);
   a.scalar("removed_total", removed_total_);
-  // per inlet: its points made and removed so far, its ledger's flux and next lane, then every
-  // lane's candidate offset
+  // per inlet: its points made, removed and withheld so far, its ledger's flux and next lane,
+  // then every lane's candidate offset
   std::vector<double> lanes;
   for (const auto& in : inlets_) {
-    lanes.insert(lanes.end(), {double(in.created), double(in.removed), in.flux, double(in.next_lane)});
+    lanes.insert(lanes.end(), {double(in.created), double(in.removed), double(in.withheld), in.flux, double(in.next_lane)});
     lanes.insert(lanes.end(), in.behind.begin(), in.behind.end());
   }
   a.vector("inlet_lanes", lanes);
   if constexpr (std::is_same_v<Archive, StateReader>) {
     std::size_t want = 0;
-    for (const auto& in : inlets_) want += 4 + in.behind.size();
+    for (const auto& in : inlets_) want += 5 + in.behind.size();
     if (lanes.size() != want)
       throw StateReader::error("the state's inlets have " + std::to_string(lanes.size()) + " values; this solver's " +
                                std::to_string(want));
@@ -165,6 +165,7 @@ void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
     for (auto& in : inlets_) {
       in.created = static_cast<Index>(lanes[k++]);
       in.removed = static_cast<Index>(lanes[k++]);
+      in.withheld = static_cast<Index>(lanes[k++]);
       in.flux = lanes[k++];
       in.next_lane = static_cast<std::size_t>(lanes[k++]);
       for (double& b : in.behind) b = lanes[k++];

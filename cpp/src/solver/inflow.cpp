@@ -183,7 +183,12 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
       ++in.created;
     };
     std::vector<std::uint8_t> inflow(in.lanes.size(), 0);  // submerged lanes the far field flows in through
-    double pending = 0;  // the inflow the submerged lanes' candidates hold that is not yet a point
+    // The inflow the submerged lanes' candidates hold that is not yet a point, (Delta/2 - s)/Delta
+    // each: the point a candidate becomes on the plane stands for the fluid from Delta/2 behind it
+    // to Delta/2 inside, so one Delta/2 behind holds none (the lanes start there, in phase with
+    // the fluid). With (Delta - s)/Delta the ledger started half a point per lane ahead and let
+    // the inlet fall that far short before making points up.
+    double pending = 0;
     for (std::size_t l = 0; l < in.lanes.size(); ++l) {
       double& s = in.behind[l];
       auto at = [&](double behind) { return Vec<Dim, double>(in.lanes[l] - behind * in.normal); };
@@ -202,9 +207,30 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
         s += d;
       }
       s = std::min(s, d);  // in outflow the candidate stays at most Delta behind
-      if (submerged) pending += std::clamp((d - s) / d, 0.0, 1.0);
+      if (submerged) pending += (0.5 * d - std::clamp(s, 0.0, d)) / d;
     }
-    // the ledger: points short of the far field's inflow, made where a submerged inflow lane has room
+    // the ledger, both ways. Ahead of the far field's inflow by a whole point (the fluid next to
+    // the plane holds more than came in, e.g. the corrections pushed it off the plane instead of
+    // across), the lanes' new points are withheld, spread over them in turn; short of it, points
+    // are made where a submerged inflow lane has room.
+    const std::size_t made = x_new.size() - own;
+    const double excess = double(in.created - in.removed) - (in.flux - pending);
+    const std::size_t withhold = excess >= 1.0 ? std::min(made, static_cast<std::size_t>(excess)) : 0;
+    if (withhold > 0) {
+      std::vector<std::uint8_t> drop(made, 0);
+      for (std::size_t k = 0; k < withhold; ++k) drop[(in.next_lane + k * made / withhold) % made] = 1;
+      in.next_lane += 1;
+      std::size_t w = own;
+      for (std::size_t k = own; k < x_new.size(); ++k) {
+        if (drop[k - own]) continue;
+        x_new[w] = x_new[k], u_new[w] = u_new[k], a_new[w] = a_new[k], p_new[w] = p_new[k];
+        ++w;
+      }
+      x_new.resize(w), u_new.resize(w), a_new.resize(w), p_new.resize(w);
+      in.created -= static_cast<Index>(withhold);
+      in.withheld += static_cast<Index>(withhold);
+    }
+    // points short of the far field's inflow, made where a submerged inflow lane has room
     const std::size_t lanes = in.lanes.size();
     for (std::size_t tried = 0; tried < lanes && in.flux - double(in.created - in.removed) - pending >= 1.0; ++tried) {
       const std::size_t l = in.next_lane++ % lanes;
@@ -234,6 +260,47 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
   return added;
 }
 
+/// The far field's fluid behind each inlet, as the PBD density (§3.8.3) sees it: the lanes'
+/// candidates and the rows a spacing behind them, out to h_P + Delta / 2 behind the plane, where
+/// they lie below the far field's surface at t + dt and not above the fluid next to the plane.
+/// They weigh as fluid and do not move. Left out within 0.75 Delta of a fluid point (one still
+/// behind the plane in outflow): the buffer stands for the fluid beyond, it must not push back
+/// on the fluid leaving. Without it the points next to the plane read a density deficit, the
+/// corrections spread them across it, and what crossed was removed: the inlet wave tank lost
+/// 0.6 % of its water over 24 s (docs/decisions/035-the-far-fields-fluid-beyond-an-inlet.md).
+template <int Dim, class Real, class B>
+std::vector<typename FluidSolver<Dim, Real, B>::VecT> FluidSolver<Dim, Real, B>::inflow_beyond(Real dt) const {
+  std::vector<VecT> out;
+  const double t = time_ + double(dt);
+  const double d = double(delta_), reach = settings_.pbd_radius * d + 0.5 * d;
+  for (const auto& in : inlets_) {
+    if (!in.field) continue;
+    const Patch<Dim, Real>& pt = patches_[static_cast<std::size_t>(in.patch)];
+    std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
+    closest_points(pt, Span<const VecT>{cloud_.position.data(), n_fluid_},
+                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(reach + d));
+    std::vector<Vec<Dim, double>> near;
+    double top = -std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < n_fluid_; ++i)
+      if (c[static_cast<std::size_t>(i)].found()) {
+        near.push_back(cloud_.position[i].template cast<double>());
+        top = std::max(top, near.back()[Dim - 1]);
+      }
+    if (near.empty()) continue;
+    const double clear2 = 0.5625 * d * d;
+    for (std::size_t l = 0; l < in.lanes.size(); ++l)
+      for (double behind = in.behind[l]; behind <= reach; behind += d) {
+        const Vec<Dim, double> x = in.lanes[l] - behind * in.normal;
+        if (x[Dim - 1] > top + 0.25 * d) continue;
+        if (!(x[Dim - 1] - in.field_origin[Dim - 1] < in.field->elevation(waves::at_point<Dim>(x - in.field_origin), t))) continue;
+        bool clear = true;
+        for (const auto& y : near) clear = clear && (y - x).squaredNorm() >= clear2;
+        if (clear) out.push_back(x.template cast<Real>());
+      }
+  }
+  return out;
+}
+
 template <int Dim, class Real, class B>
 Index FluidSolver<Dim, Real, B>::total_created() const {
   Index n = 0;
@@ -246,6 +313,7 @@ Index FluidSolver<Dim, Real, B>::total_created() const {
                                                                          const Vec<D, double>&);                 \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::prescribe_inflow(R);                               \
   template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::create_inflow_points(R);                          \
+  template std::vector<Vec<D, R>> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::inflow_beyond(R) const;           \
   template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::total_created() const;
 #include "greenwater/instantiations.inc"
 #undef GW_INSTANTIATE

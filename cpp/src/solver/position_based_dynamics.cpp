@@ -84,9 +84,11 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   using V = Vec<Dim, Real>;
   const Index nf = static_cast<Index>(fluid.size());
   const Index nw = static_cast<Index>(walls.size());
+  const Index nx = s.fixed_fluid ? s.fixed_fluid_count : 0;
   std::vector<V> x(fluid);
+  if (nx > 0) x.insert(x.end(), s.fixed_fluid, s.fixed_fluid + nx);
   x.insert(x.end(), walls.begin(), walls.end());
-  const Index n = nf + nw;
+  const Index n = nf + nx + nw;
   const Real h = s.radius;
   const NeighbourLists nb = find_neighbours<Dim, Real>(Span<const V>{x.data(), n}, Real(1.25) * h);
   const Index* off = nb.offsets.data();
@@ -101,7 +103,7 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
   // update of the same iteration (the positions do not change in between)
   std::vector<Real> pair_factor(static_cast<std::size_t>(off[nf]));
   std::vector<V> dx(static_cast<std::size_t>(nf));
-  const PbdCloud<Dim, Real> cloud{x.data(), view(nb), nf, h, ww};
+  const PbdCloud<Dim, Real> cloud{x.data(), view(nb), nf, h, ww, nf + nx};
   for (int it = 0; it < s.iterations; ++it) {
     // (3.96)-(3.97): the density (3.92), then lambda_i from the constraint and its gradients, in
     // one pass over the pairs; (3.98): the position update from the point's and its fluid

@@ -48,6 +48,10 @@ void FluidSolver<Dim, Real, B>::conserve_volume(Real dt) {
       }
     }
   ps.two_sided = two_sided.data();
+  // the far field's fluid behind the inlets, fixed and weighing as fluid (inflow.cpp)
+  const std::vector<VecT> beyond = inlets_.empty() ? std::vector<VecT>{} : inflow_beyond(dt);
+  ps.fixed_fluid = beyond.data();
+  ps.fixed_fluid_count = static_cast<Index>(beyond.size());
   std::vector<VecT> advected(fluid);
   density_ = pbd_correct<Dim, Real, B>(fluid, walls, ps);
   for (Index i = 0; i < nf; ++i) {

@@ -11,8 +11,9 @@
 
 namespace gw {
 
-/// What every PBD kernel reads: the cloud (fluid points [0, fluid_count), then the fixed wall
-/// points), its lists, h_P and the wall points' weight.
+/// What every PBD kernel reads: the cloud (fluid points [0, fluid_count), then fixed points:
+/// those before fixed_end stand for fluid (the far field's beyond an inlet) and weigh 1, the
+/// rest are wall points), its lists, h_P and the wall points' weight.
 template <int Dim, class Real>
 struct PbdCloud {
   const Vec<Dim, Real>* x;
@@ -20,6 +21,9 @@ struct PbdCloud {
   Index fluid_count;
   Real radius;       // h_P
   Real wall_weight;
+  Index fixed_end = 0;  // fixed fluid points are [fluid_count, fixed_end)
+
+  GW_HOST_DEVICE Real weight(Index j) const { return j < fluid_count || j < fixed_end ? Real(1) : wall_weight; }
 };
 
 /// rho_i (3.92): sum_j w_j W(|x_ij| / h_P), self included, wall points weighted.
@@ -33,7 +37,7 @@ struct PbdDensityKernel {
     Real r = W::w(Real(0));
     for_each_neighbour_index(c.nb, i, [&](Index, Index j) {
       const Real q = (c.x[j] - c.x[i]).norm() / c.radius;
-      if (q < 1) r += (j < c.fluid_count ? Real(1) : c.wall_weight) * W::w(q);
+      if (q < 1) r += c.weight(j) * W::w(q);
     });
     density[i] = r;
   }
@@ -68,7 +72,7 @@ struct PbdConstraintKernel {
         pair_factor[k] = 0;
         return;
       }
-      const Real wj = j < c.fluid_count ? Real(1) : c.wall_weight;
+      const Real wj = c.weight(j);
       r += wj * W::w(q);
       if (r_ij <= Real(0)) {
         pair_factor[k] = 0;
@@ -78,7 +82,7 @@ struct PbdConstraintKernel {
       pair_factor[k] = f;
       const V g = f * d * inv_rest;  // grad_i W_ij / rho_rest
       gi += g;
-      if (j < c.fluid_count) sum2 += g.squaredNorm();  // wall points do not move: no k = j term
+      if (j < c.fluid_count) sum2 += g.squaredNorm();  // fixed points do not move: no k = j term
     });
     density[i] = r;
     const Real ci = r / target - Real(1);  // (3.92), clamped near a free surface

@@ -232,6 +232,7 @@ class FluidSolver {
   Index remove_outside();                               // cleanup.cpp, step 15
   void prescribe_inflow(Real dt);                       // inflow.cpp: the inlet points' u, du/dt at t + dt
   Index create_inflow_points(Real dt);                  // inflow.cpp: fluid points entering through the inlets
+  std::vector<VecT> inflow_beyond(Real dt) const;       // inflow.cpp: the far field's fluid behind the inlets, for the PBD density
   void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
   void integrate_body_loads();                          // bodies.cpp: force and moment on each body
   void correct_free_bodies(Real dt);                    // bodies.cpp: free bodies to t + dt with this step's load

@@ -24,7 +24,10 @@
 // the inflow the lanes' candidates hold and will make, (Delta - s) / Delta each), a
 // point is made on a submerged lane's site just inside the plane where no fluid point is within
 // Delta / 2, as for the lanes' own points: the position corrections spread the fluid so that no wider gap
-// opens next to the plane (measured).
+// opens next to the plane (measured). Where the ledger is a whole point ahead, the lanes' new points
+// are withheld until it is not: the inlet's net volume is the far field's flux, both ways.
+// The PBD density sees the far field's fluid behind the plane (FluidSolver::inflow_beyond), so
+// the points next to it read no deficit (docs/decisions/035-the-far-fields-fluid-beyond-an-inlet.md).
 #pragma once
 
 #include <memory>
@@ -48,6 +51,7 @@ struct Inlet {
   std::vector<double> behind;                      // per lane: how far behind the plane its candidate is
   Index created = 0;                               // fluid points made so far
   Index removed = 0;                               // fluid points removed behind it so far
+  Index withheld = 0;                              // lane points not made because the ledger was ahead
   double flux = 0;                                 // the far field's inflow so far, in points (the ledger)
   std::size_t next_lane = 0;                       // where the ledger's next search for room starts
 };

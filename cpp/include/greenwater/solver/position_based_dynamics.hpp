@@ -34,6 +34,11 @@ struct PbdSettings {
   Real max_step = 0;      // largest correction per iteration (0: Delta / 4)
   Real min_pair = 0;      // fluid pairs closer than this are pushed apart (0: none)
   const std::uint8_t* two_sided = nullptr;  // per fluid point: correct expansion too (nullptr: none)
+  // Fixed points that stand for fluid and weigh 1 in the density (the far field's fluid beyond
+  // an inlet, docs/decisions/035-the-far-fields-fluid-beyond-an-inlet.md): without them the points
+  // next to the plane read a deficit and the corrections spread them across it.
+  const Vec<Dim, Real>* fixed_fluid = nullptr;
+  Index fixed_fluid_count = 0;
 };
 
 /// rho_rest: the lattice sum of W(|x| / h_P) over a Cartesian lattice of spacing Delta, self included.
@@ -44,7 +49,7 @@ Real pbd_rest_density(Real spacing, Real radius);
 template <int Dim, class Real>
 Real pbd_wall_weight(Real spacing, Real radius);
 
-/// Corrects `fluid` positions in place; `walls` are fixed. Returns the density of each fluid
+/// Corrects `fluid` positions in place; `walls` (and `s.fixed_fluid`) are fixed. Returns the density of each fluid
 /// point at the final positions. The iterations run on backend B.
 template <int Dim, class Real, class B = backend::OpenMP>
 std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vector<Vec<Dim, Real>>& walls,
