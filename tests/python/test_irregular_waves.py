@@ -33,10 +33,11 @@ def test_an_irregular_sea_returns_its_mass_transport():
 
 
 def test_irregular_waves_coarse(tmp_path):
-    # greenwater validate irregular_waves --quick: 50 mm (Hs / Delta = 2.4), 20 peak periods. Measured:
-    # H_m0 past the generating zone 18 % under the far field's own realisation over the same window
-    # (the coarse spacing's damping; 200 Tp at 40 mm and finer runs are in the case README)
-    rec = cases.irregular_waves(tmp_path, spacing=0.05, periods=20.0, segment_periods=8.0)
+    # greenwater validate irregular_waves --quick: 50 mm (Hs / Delta = 2.4), 16 peak periods. Measured:
+    # H_m0 past the generating zone 11.4 % under the far field's own realisation over the same window
+    # (the coarse spacing's damping), the peak +4.3 %, the volume within 0.21 % (200 Tp at 40 mm is
+    # in the case README)
+    rec = cases.irregular_waves(tmp_path, spacing=0.05, periods=16.0, segment_periods=8.0)
     assert rec["stopped"] is None
     assert len(rec["probes"]) == 4
     assert -0.3 < rec["hs_error_far_field"] < 0.05

@@ -1272,8 +1272,8 @@ def main(argv=None) -> int:
                         else ritter(out))
         elif name == "channel_current":  # quick: 50 mm only
             records += channel_current(out, spacings=(0.05,) if a.quick else (0.05, 0.025))
-        elif name == "irregular_waves":  # quick: 50 mm, 20 peak periods
-            records.append(irregular_waves(out, spacing=0.05, periods=20.0, segment_periods=8.0) if a.quick else
+        elif name == "irregular_waves":  # quick: 50 mm, 16 peak periods (the shortest with a record past the group front)
+            records.append(irregular_waves(out, spacing=0.05, periods=16.0, segment_periods=8.0) if a.quick else
                            irregular_waves(out))
         elif name == "determinism":
             records.append(determinism(out))
