@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "greenwater/neighbour_search.hpp"
 #include "greenwater/solver/fluid_solver.hpp"
 #include "greenwater/waves/wave_field.hpp"
 #include "../instantiation_backend.hpp"
@@ -275,28 +276,32 @@ std::vector<typename FluidSolver<Dim, Real, B>::VecT> FluidSolver<Dim, Real, B>:
   const double d = double(delta_), reach = settings_.pbd_radius * d + 0.5 * d;
   for (const auto& in : inlets_) {
     if (!in.field) continue;
+    // the fluid next to the plane (its top bounds the rows; those behind or just inside it keep them clear)
     const Patch<Dim, Real>& pt = patches_[static_cast<std::size_t>(in.patch)];
     std::vector<ClosestPoint<Dim, Real>> c(static_cast<std::size_t>(n_fluid_));
     closest_points(pt, Span<const VecT>{cloud_.position.data(), n_fluid_},
-                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(reach + d));
-    std::vector<Vec<Dim, double>> near;
+                   Span<ClosestPoint<Dim, Real>>{c.data(), n_fluid_}, Real(2) * delta_);
+    std::vector<VecT> near;
     double top = -std::numeric_limits<double>::infinity();
     for (Index i = 0; i < n_fluid_; ++i)
       if (c[static_cast<std::size_t>(i)].found()) {
-        near.push_back(cloud_.position[i].template cast<double>());
-        top = std::max(top, near.back()[Dim - 1]);
+        near.push_back(cloud_.position[i]);
+        top = std::max(top, double(cloud_.position[i][Dim - 1]));
       }
     if (near.empty()) continue;
-    const double clear2 = 0.5625 * d * d;
+    std::vector<VecT> rows;
     for (std::size_t l = 0; l < in.lanes.size(); ++l)
       for (double behind = in.behind[l]; behind <= reach; behind += d) {
         const Vec<Dim, double> x = in.lanes[l] - behind * in.normal;
         if (x[Dim - 1] > top + 0.25 * d) continue;
         if (!(x[Dim - 1] - in.field_origin[Dim - 1] < in.field->elevation(waves::at_point<Dim>(x - in.field_origin), t))) continue;
-        bool clear = true;
-        for (const auto& y : near) clear = clear && (y - x).squaredNorm() >= clear2;
-        if (clear) out.push_back(x.template cast<Real>());
+        rows.push_back(x.template cast<Real>());
       }
+    const NeighbourLists close = find_neighbours_at<Dim, Real>(Span<const VecT>{near.data(), static_cast<Index>(near.size())},
+                                                               Span<const VecT>{rows.data(), static_cast<Index>(rows.size())},
+                                                               Real(0.75) * delta_);
+    for (Index k = 0; k < static_cast<Index>(rows.size()); ++k)
+      if (close.count(k) == 0) out.push_back(rows[static_cast<std::size_t>(k)]);
   }
   return out;
 }
