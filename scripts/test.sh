@@ -26,4 +26,8 @@ cmake -S tests/cpp/consumer -B build/consumer -G Ninja -DCMAKE_PREFIX_PATH="$PWD
 cmake --build build/consumer >/dev/null
 ./build/consumer/greenwater_consumer
 
-python3 -m pytest tests/python "$@"
+# Python tests, one worker per core with one thread each (pytest-xdist): on two cores the suite
+# took 11 min this way against 15.5 min in one process with two threads (the longest wave test
+# gains only 1.25x from a second thread). Each file stays on one worker (--dist loadfile): the
+# wave tests share one run per module.
+OMP_NUM_THREADS=1 python3 -m pytest tests/python -n "$jobs" --dist loadfile "$@"

@@ -337,47 +337,56 @@ def test_wave_fields_name_their_errors(changes, expected):
         validate_case(_tank_case(**changes))
 
 
-def test_numerical_wave_tank_makes_the_target_wave():
-    """The shipped wave tank at 40 mm for 8 s: the piston's wave near it has the height its stroke was
-    made for, no point is lost and the volume holds (the full run: greenwater validate wave_tank)."""
+@pytest.fixture(scope="module")
+def piston_tank(tmp_path_factory):
+    """The shipped piston tank (cases/wave_tank_2d/case.json) at 40 mm over its 24 s (15 periods),
+    run once for the tests below: (validation record, results folder)."""
+    from greenwater.validation import cases
+
+    out = tmp_path_factory.mktemp("wave_tank")
+    rec = cases.wave_tank(out, spacing=0.04, until=24.0, file="case.json")
+    return rec, out / "wave_tank_piston_40mm"
+
+
+def test_numerical_wave_tank_makes_the_target_wave(piston_tank):
+    """The shipped wave tank at 40 mm: over the last period before 8 s the piston's wave near it
+    has the height its stroke was made for, no point is lost and the volume holds (the full run:
+    greenwater validate wave_tank)."""
     import json
     from pathlib import Path
 
+    from greenwater.output import read_probes
     from greenwater.wave_analysis import harmonic_height
 
+    rec, results = piston_tank
     root = Path(__file__).resolve().parents[2] / "cases" / "wave_tank_2d"
     c = json.loads((root / "case.json").read_text())
-    c["resolution"]["spacing"] = 0.04
-    c["end_time"] = 8.0
-    sim = gw.Simulation(c, base_dir=str(root))
-    sim.run(progress=False)
     wm = c["patches"]["piston"]["wavemaker"]
-    p = sim.probes
+    p = read_probes(results / "probes.csv")
     t = np.asarray(p["time"])
     xs = [w[0] for w in c["wave_probes"]]
     # the ramped train (full stroke from 3.2 s) passes x = 4 m by ~6 s (c_g = 1.44 m/s). At 40 mm
     # (5.5 spacings per wave height) one probe's height moves by up to 0.1 H between builds that
     # differ only in the order of floating-point sums, so the mean over 2-4 m carries the check
     # and each probe only a loose bound
-    heights = {x: harmonic_height(t, np.asarray(p[name]), wm["period"], 8.0 - wm["period"], 8.0)
-               for name, x in zip(sim.wave_probe_names, xs) if 2.0 <= x <= 4.0}
+    heights = {x: harmonic_height(t, np.asarray(p[f"w{i}"]), wm["period"], 8.0 - wm["period"], 8.0)
+               for i, x in enumerate(xs) if 2.0 <= x <= 4.0}
     assert len(heights) >= 4
     assert np.mean(list(heights.values())) == pytest.approx(wm["height"], rel=0.12), heights
     for x, h in heights.items():
         assert h == pytest.approx(wm["height"], rel=0.3), x
-    assert sim._solver.total_removed == 0
-    assert abs(sim.fluid_volume() / sim.initial_volume - 1) < 0.01
+    summary = json.loads((results / "summary.json").read_text())
+    assert summary["points_removed"] == 0
+    assert rec["volume_drift_max"] < 0.01
 
 
-def test_the_wave_tanks_surface_keeps_its_density(tmp_path):
+def test_the_wave_tanks_surface_keeps_its_density(piston_tank):
     """The piston tank at 40 mm over its 15 periods: the level and height the probes read (the top
     point) agree with those of the water's mass in a strip at each probe, so the surface layer has
     not loosened. Measured with the defaults: probes +1.8 cm, mass -0.6 cm, heights -12.3 / -13.8 %;
     without the density correction +10.9 / -3.9 cm and -2.8 / -17.9 %
     (docs/decisions/031-density-correction-with-waves.md)."""
-    from greenwater.validation import cases
-
-    rec = cases.wave_tank(tmp_path, spacing=0.04, until=24.0, file="case.json")
+    rec, _ = piston_tank
     assert rec["stopped"] is None
     assert rec["probe_level_mean_m"] - rec["mass_level_mean_m"] < 0.06, rec
     assert abs(rec["mass_level_mean_m"]) < 0.02, rec
