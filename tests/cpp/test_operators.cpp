@@ -139,6 +139,58 @@ TYPED_TEST(OperatorsTest, VectorSumLaplacianEqualsTheSumLaplacianOfEachComponent
   }
 }
 
+TYPED_TEST(OperatorsTest, CachedPairWeightsGiveBitwiseTheSameOperators) {
+  // The stencil pass stores W(r_ij / h) per list entry (renormalisation.hpp); the gradient,
+  // Jacobian and sum Laplacians read it instead of evaluating (5.6) again: the same bits.
+  constexpr int D = TypeParam::dim;
+  using R = typename TypeParam::Real;
+  using K = weighting::Spiked;
+  const auto x = cloud<D, R>(0.8);
+  const R h = R(2.4 / (D == 2 ? 24 : 12));
+  auto ops = make_operators<D, R>(x, h, Weighting::spiked);
+  const Index n = ops->size();
+  const NeighbourView nb = view(ops->neighbours());
+  const R inv_h = R(1) / ops->radius();
+  std::vector<Mat<D, R>> b(n);
+  std::vector<Vec<D, R>> o(n), bo(n);
+  std::vector<R> inv_omega(n), weight(static_cast<std::size_t>(ops->neighbours().offsets.back()), R(-1));
+  std::vector<std::uint8_t> quality(n);
+  const StencilView<D, R> out{b.data(), o.data(), bo.data(), inv_omega.data(), quality.data(), weight.data()};
+  parallel_for(backend::OpenMP{}, n, RenormaliseKernel<D, R, K>{x.data(), nb, inv_h, out});
+  ConstStencilView<D, R> cached = as_const(out), evaluated = as_const(out);
+  evaluated.weight = nullptr;
+  for (R w : weight) ASSERT_GE(w, R(0));  // every entry written
+  std::vector<R> f(n);
+  std::vector<Vec<D, R>> u(n);
+  for (Index i = 0; i < n; ++i) {
+    f[i] = R(std::sin(3.0 * x[i][0]) * std::cos(2.0 * x[i][D - 1]));
+    for (int a = 0; a < D; ++a) u[i][a] = R(std::cos(2.0 * x[i][0] + a) * std::sin(x[i][D - 1] - a));
+  }
+  std::vector<Vec<D, R>> g1(n), g2(n), l1(n), l2(n);
+  std::vector<Mat<D, R>> j1(n), j2(n);
+  std::vector<R> s1(n), s2(n);
+  std::vector<std::uint8_t> q1(n), q2(n);
+  const StridedSpan<const R> fs{f.data(), n, 1};
+  parallel_for(backend::OpenMP{}, n, GradientKernel<D, R, K>{x.data(), nb, inv_h, cached, fs, g1.data()});
+  parallel_for(backend::OpenMP{}, n, GradientKernel<D, R, K>{x.data(), nb, inv_h, evaluated, fs, g2.data()});
+  parallel_for(backend::OpenMP{}, n, JacobianKernel<D, R, K>{x.data(), nb, inv_h, cached, u.data(), j1.data()});
+  parallel_for(backend::OpenMP{}, n, JacobianKernel<D, R, K>{x.data(), nb, inv_h, evaluated, u.data(), j2.data()});
+  parallel_for(backend::OpenMP{}, n,
+               SumVectorLaplacianKernel<D, R, K>{x.data(), nb, inv_h, u.data(), l1.data(), q1.data(), weight.data()});
+  parallel_for(backend::OpenMP{}, n, SumVectorLaplacianKernel<D, R, K>{x.data(), nb, inv_h, u.data(), l2.data(), q2.data()});
+  const StridedSpan<R> s1v{s1.data(), n, 1}, s2v{s2.data(), n, 1};
+  parallel_for(backend::OpenMP{}, n, SumLaplacianKernel<D, R, K>{x.data(), nb, inv_h, fs, s1v, q1.data(), weight.data()});
+  parallel_for(backend::OpenMP{}, n, SumLaplacianKernel<D, R, K>{x.data(), nb, inv_h, fs, s2v, q2.data()});
+  for (Index i = 0; i < n; ++i) {
+    for (int a = 0; a < D; ++a) {
+      ASSERT_EQ(g1[i][a], g2[i][a]) << i;
+      ASSERT_EQ(l1[i][a], l2[i][a]) << i;
+      for (int c = 0; c < D; ++c) ASSERT_EQ(j1[i](a, c), j2[i](a, c)) << i;
+    }
+    ASSERT_EQ(s1[i], s2[i]) << i;
+  }
+}
+
 // The SPH (Brookshaw) baseline is only consistent up to its quadrature error: zero for linear
 // fields on a regular grid (by symmetry), and a quadratic's Laplacian improves as h / dx grows.
 TYPED_TEST(OperatorsTest, SphLaplacianBaselineOnRegularGrids) {

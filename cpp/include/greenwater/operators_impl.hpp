@@ -117,9 +117,12 @@ class BackendOperators final : public Operators<Dim, Real> {
         break;
       }
       case LaplacianVariant::sum: {
+        // the weights the stencil of the same function cached, if it was built
+        const Stencil& cached = stencils_.at(static_cast<std::size_t>(w.laplacian));
+        const Real* weight = cached.ready ? cached.weight.data() : nullptr;
         visit_weighting(w.laplacian, [&](auto k) {
           using K = decltype(k);
-          parallel_for(B{}, count, SumLaplacianKernel<Dim, Real, K>{x_.data(), nb, inv_h, fv, lap.strided(), flags.data()});
+          parallel_for(B{}, count, SumLaplacianKernel<Dim, Real, K>{x_.data(), nb, inv_h, fv, lap.strided(), flags.data(), weight});
         });
         break;
       }
@@ -179,6 +182,7 @@ class BackendOperators final : public Operators<Dim, Real> {
     Buffer<B, VecT> o, bo;
     Buffer<B, Real> inv_omega;
     Buffer<B, std::uint8_t> quality;
+    Buffer<B, Real> weight;  // W(r_ij / h) per neighbour-list entry
     bool ready = false;
   };
 
@@ -186,7 +190,7 @@ class BackendOperators final : public Operators<Dim, Real> {
   NeighbourView nview() const { return {nb_offsets_.data(), nb_indices_.data(), this->size()}; }
 
   static ConstStencilView<Dim, Real> view_of(const Stencil& s) {
-    return {s.b.data(), s.o.data(), s.bo.data(), s.inv_omega.data(), s.quality.data()};
+    return {s.b.data(), s.o.data(), s.bo.data(), s.inv_omega.data(), s.quality.data(), s.weight.data()};
   }
 
   const Stencil& stencil(Weighting w) {
@@ -197,7 +201,8 @@ class BackendOperators final : public Operators<Dim, Real> {
     s.bo.resize(n());
     s.inv_omega.resize(n());
     s.quality.resize(n());
-    const StencilView<Dim, Real> out{s.b.data(), s.o.data(), s.bo.data(), s.inv_omega.data(), s.quality.data()};
+    s.weight.resize(static_cast<std::size_t>(this->neighbours_.offsets.back()));
+    const StencilView<Dim, Real> out{s.b.data(), s.o.data(), s.bo.data(), s.inv_omega.data(), s.quality.data(), s.weight.data()};
     const Real inv_h = Real(1) / this->radius_;
     const NeighbourView nb = nview();
     const VecT* x = x_.data();

@@ -16,12 +16,13 @@ void FluidSolver<Dim, Real, B>::viscous_term() {
   BackendOperators<B, Dim, Real>& ops = *state_.operators;
   state_.viscous.assign(static_cast<std::size_t>(n), VecT::Zero());
   std::vector<std::uint8_t> laplacian_flags(static_cast<std::size_t>(n));
+  const Real* weight = ops.stencil_view(state_.weighting.laplacian).weight;  // cached W(r_ij / h)
   visit_weighting(state_.weighting.laplacian, [&](auto k) {  // (3.36), all components in one pass
     using K = decltype(k);
     parallel_for(B{}, n,
                  SumVectorLaplacianKernel<Dim, Real, K>{ops.positions_view(), ops.neighbours_view(),
                                                         Real(1) / ops.radius(), cloud_.velocity.data(), state_.viscous.data(),
-                                                        laplacian_flags.data()});
+                                                        laplacian_flags.data(), weight});
   });
   // Where the Laplacian's normalising sum is degenerate, (3.36) is undefined: no viscous force on
   // such a point; where it is nearly so (all neighbours on one side, a jet tip) (3.36) is unbounded:

@@ -21,9 +21,8 @@ struct GradientKernel {
     const Vec<Dim, Real> xi = x[i];
     const Real fi = f[i];
     Vec<Dim, Real> s = Vec<Dim, Real>::Zero();
-    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-      s += (K::w(r * inv_radius) * (f[j] - fi)) * xij;
-    });
+    for_each_weighted_neighbour<Dim, Real, K>(nb, x, i, xi, st.weight, inv_radius,
+                                              [&](Index j, const Vec<Dim, Real>& xij, Real, Real w) { s += (w * (f[j] - fi)) * xij; });
     out[i] = st.renormalisation[i] * (s * st.inverse_weight_sum[i]);
   }
 };
@@ -36,9 +35,8 @@ GW_HOST_DEVICE inline Mat<Dim, Real> jacobian_at(const Vec<Dim, Real>* x, const 
   const Vec<Dim, Real> xi = x[i];
   const Vec<Dim, Real> ui = u[i];
   Mat<Dim, Real> g = Mat<Dim, Real>::Zero();
-  for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-    g += K::w(r * inv_radius) * ((u[j] - ui) * xij.transpose());
-  });
+  for_each_weighted_neighbour<Dim, Real, K>(nb, x, i, xi, st.weight, inv_radius,
+                                            [&](Index j, const Vec<Dim, Real>& xij, Real, Real w) { g += w * ((u[j] - ui) * xij.transpose()); });
   return (g * st.inverse_weight_sum[i]) * st.renormalisation[i];
 }
 

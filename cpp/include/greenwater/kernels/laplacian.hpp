@@ -65,6 +65,7 @@ struct SumLaplacianKernel {
   StridedSpan<const Real> f;
   StridedSpan<Real> out;
   std::uint8_t* quality;
+  const Real* weight = nullptr;  // K's cached W(r_ij / h) per list entry (renormalisation.hpp), or null
 
   GW_HOST_DEVICE void operator()(Index i) const {
     const Vec<Dim, Real> xi = x[i];
@@ -72,8 +73,7 @@ struct SumLaplacianKernel {
     Mat<Dim, Real> moment = Mat<Dim, Real>::Zero();
     Vec<Dim, Real> o = Vec<Dim, Real>::Zero(), fx = Vec<Dim, Real>::Zero(), r2x = Vec<Dim, Real>::Zero();
     Real sf(0), sr2(0);
-    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-      const Real w = K::w(r * inv_radius);
+    for_each_weighted_neighbour<Dim, Real, K>(nb, x, i, xi, weight, inv_radius, [&](Index j, const Vec<Dim, Real>& xij, Real r, Real w) {
       const Real wf = w * (f[j] - fi);
       const Real wr2 = w * r * r;
       moment += w * (xij * xij.transpose());
@@ -110,6 +110,7 @@ struct SumVectorLaplacianKernel {
   const Vec<Dim, Real>* u;
   Vec<Dim, Real>* out;
   std::uint8_t* quality;
+  const Real* weight = nullptr;  // K's cached W(r_ij / h) per list entry (renormalisation.hpp), or null
 
   GW_HOST_DEVICE void operator()(Index i) const {
     const Vec<Dim, Real> xi = x[i];
@@ -117,8 +118,7 @@ struct SumVectorLaplacianKernel {
     Mat<Dim, Real> moment = Mat<Dim, Real>::Zero(), ux = Mat<Dim, Real>::Zero();
     Vec<Dim, Real> o = Vec<Dim, Real>::Zero(), su = Vec<Dim, Real>::Zero(), r2x = Vec<Dim, Real>::Zero();
     Real sr2(0);
-    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index j, const Vec<Dim, Real>& xij, Real r) {
-      const Real w = K::w(r * inv_radius);
+    for_each_weighted_neighbour<Dim, Real, K>(nb, x, i, xi, weight, inv_radius, [&](Index j, const Vec<Dim, Real>& xij, Real r, Real w) {
       const Vec<Dim, Real> wu = w * (u[j] - ui);
       const Real wr2 = w * r * r;
       moment += w * (xij * xij.transpose());

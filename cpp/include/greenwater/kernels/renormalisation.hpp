@@ -16,6 +16,7 @@ struct StencilView {
   Vec<Dim, Real>* renormalised_offset = nullptr;  // B_i o_i
   Real* inverse_weight_sum = nullptr;         // 1 / omega_i
   std::uint8_t* quality = nullptr;            // StencilFlag
+  Real* weight = nullptr;                     // W(r_ij / h) per neighbour-list entry (optional)
 };
 
 template <int Dim, class Real>
@@ -25,11 +26,12 @@ struct ConstStencilView {
   const Vec<Dim, Real>* renormalised_offset = nullptr;
   const Real* inverse_weight_sum = nullptr;
   const std::uint8_t* quality = nullptr;
+  const Real* weight = nullptr;  // W(r_ij / h) per neighbour-list entry, or null (evaluated in the loop)
 };
 
 template <int Dim, class Real>
 ConstStencilView<Dim, Real> as_const(const StencilView<Dim, Real>& s) {
-  return {s.renormalisation, s.offset, s.renormalised_offset, s.inverse_weight_sum, s.quality};
+  return {s.renormalisation, s.offset, s.renormalised_offset, s.inverse_weight_sum, s.quality, s.weight};
 }
 
 /// eqs. (3.1)-(3.3), (3.9), (3.12) for one point, weighting function K.
@@ -45,12 +47,15 @@ struct RenormaliseKernel {
     Real omega(0);
     Mat<Dim, Real> moment = Mat<Dim, Real>::Zero();
     Vec<Dim, Real> o = Vec<Dim, Real>::Zero();
-    for_each_neighbour<Dim, Real>(nb, x, i, xi, [&](Index, const Vec<Dim, Real>& xij, Real r) {
-      const Real w = K::w(r * inv_radius);
+    const Index begin = nb.offsets[i], end = nb.offsets[i + 1];
+    for (Index k = begin; k < end; ++k) {
+      const Vec<Dim, Real> xij = x[nb.indices[k]] - xi;
+      const Real w = K::w(xij.norm() * inv_radius);
+      if (out.weight) out.weight[k] = w;  // cached for the operators that follow
       omega += w;
       moment += w * (xij * xij.transpose());
       o += w * xij;
-    });
+    }
     if (!(omega > Real(0))) {
       out.renormalisation[i].setZero();
       out.offset[i].setZero();
