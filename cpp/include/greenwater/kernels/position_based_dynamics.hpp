@@ -64,21 +64,21 @@ struct PbdConstraintKernel {
     Real r = W::w(Real(0));
     V gi = V::Zero();
     Real sum2 = 0;
+    // dW/dq / (h r_ij) = -20 (1 - q)^3 / h^2 for Wendland C2: no division by r_ij, and zero for
+    // coincident points (no direction) without a test
+    const Real inv_h = Real(1) / h, c2 = Real(-20) * inv_h * inv_h;
+    const V xi = xp[i];
     for_each_neighbour_index(c.nb, i, [&](Index k, Index j) {
-      const V d = xp[i] - xp[j];
-      const Real r_ij = d.norm();
-      const Real q = r_ij / h;
+      const V d = xi - xp[j];
+      const Real q = d.norm() * inv_h;
       if (!(q < 1)) {
         pair_factor[k] = 0;
         return;
       }
       const Real wj = c.weight(j);
       r += wj * W::w(q);
-      if (r_ij <= Real(0)) {
-        pair_factor[k] = 0;
-        return;
-      }
-      const Real f = wj * W::dw(q) / (h * r_ij);
+      const Real a = Real(1) - q;
+      const Real f = wj * c2 * (a * a * a);
       pair_factor[k] = f;
       const V g = f * d * inv_rest;  // grad_i W_ij / rho_rest
       gi += g;
