@@ -42,9 +42,9 @@ pressure_solver.solver             "cg" | "bicgstab" | "gmres" | "tfqmr" | "qmrc
 pressure_solver.max_iterations     integer, 1 <= x <= 1e6 [700]
 pressure_solver.max_error          relative residual, 0 < x < 1 [1e-6]
 pressure_solver.preconditioner     "auto" | "jacobi" | "amg" | "none" ["auto"]; amg: algebraic
-                                   multigrid; auto: amg for clouds with a free surface of 3k+
+                                   multigrid; auto: amg for clouds with a free surface of 1k+
                                    points in 2D, 50k+ in 3D, jacobi otherwise (docs/decisions/010-amg-preconditioner.md,
-                                   025-sound-speed-mach-0.1.md)
+                                   025-sound-speed-mach-0.1.md, 036-cached-pair-weights-and-a-cheaper-amg-set-up.md)
 pressure_solver.positive_stencil   which rows get the §3.6.2 positive-stencil clamp: "auto" | "none" |
                                    "all" | "next_to_dirichlet" ["auto": "all" for a confined flow
                                    (free_surface.detect false; the 50^2 cavity's v profile 0.068 rms

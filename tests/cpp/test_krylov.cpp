@@ -205,6 +205,35 @@ TEST(Krylov, AlgebraicMultigridIterationsHardlyGrowWithTheGrid) {
   }
 }
 
+TEST(Krylov, PlainAggregationsGalerkinProductEqualsTheTwoSparseProducts) {
+  // R0 A P0 summed by aggregate (amg_detail::galerkin_plain) is bitwise multiply(R0, multiply(A, P0)),
+  // with rows outside every aggregate (agg < 0: no entry in P0) and scattered values
+  CsrMatrix<double> a = convection_diffusion(23, 20.0, 10.0);
+  for (std::size_t k = 0; k < a.values.size(); ++k) a.values[k] *= 1.0 + 0.37 * std::sin(1.7 * double(k));
+  const Index n = a.rows;
+  std::vector<Index> agg(static_cast<std::size_t>(n));
+  Index count = 0;
+  for (Index i = 0; i < n; ++i) agg[i] = i % 17 == 5 ? -1 : (i / 23 / 3) * 8 + (i % 23) / 3;
+  for (Index i = 0; i < n; ++i) count = std::max(count, agg[i] + 1);
+  CsrMatrix<double> p0;
+  p0.rows = n;
+  p0.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (Index i = 0; i < n; ++i) {
+    if (agg[i] >= 0) {
+      p0.columns.push_back(agg[i]);
+      p0.values.push_back(1.0);
+    }
+    p0.offsets[i + 1] = static_cast<Index>(p0.columns.size());
+  }
+  const CsrMatrix<double> r0 = krylov::amg_detail::transpose(p0, count);
+  const CsrMatrix<double> two = krylov::amg_detail::multiply(r0, krylov::amg_detail::multiply(a, p0, count), count);
+  const CsrMatrix<double> one = krylov::amg_detail::galerkin_plain(a, r0, agg, count);
+  ASSERT_EQ(one.rows, two.rows);
+  ASSERT_EQ(one.offsets, two.offsets);
+  ASSERT_EQ(one.columns, two.columns);
+  for (std::size_t k = 0; k < one.values.size(); ++k) ASSERT_EQ(one.values[k], two.values[k]) << k;
+}
+
 TEST(Krylov, AlgebraicMultigridSolvesSmallSystemsDirectly) {
   const CsrMatrix<double> a = convection_diffusion(10, 5.0, 0.0);
   const krylov::AmgPreconditioner<double> m(a);

@@ -209,13 +209,13 @@ def test_kishiev_sloshing_runs_at_a_coarse_spacing(tmp_path):
 
 
 def test_the_appendix_j_file_runs_unchanged_on_the_cpu(tmp_path, capsys):
-    # cases/lng_tank_2d/case.json: the thesis's example input with an end time; "device": "gpu"
-    # gives a one-line warning and the run goes on on the CPU
+    # cases/lng_tank_2d/appendix_j.json: the thesis's example input with an end time; "device":
+    # "gpu" gives a one-line warning and the run goes on on the CPU
     from pathlib import Path
 
     from greenwater.cli import main
 
-    case = Path(__file__).resolve().parents[2] / "cases" / "lng_tank_2d" / "case.json"
+    case = Path(__file__).resolve().parents[2] / "cases" / "lng_tank_2d" / "appendix_j.json"
     assert main(["run", str(case), "--until", "0.02", "--output", str(tmp_path), "--no-progress"]) == 0
     err = capsys.readouterr().err
     assert 'greenwater: warning: device "gpu": the flow solver runs on the CPU' in err

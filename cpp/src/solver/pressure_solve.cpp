@@ -24,12 +24,13 @@ void FluidSolver<Dim, Real, B>::solve_pressure(StepReport& rep) {
   krylov::Result kr;
   // AMG only where the equation has Dirichlet points: on the confined (all-Neumann, shifted)
   // cavity it converged in 10 iterations a step but the flow went unstable at t = 18.7 s (50^2;
-  // Jacobi runs to 30 s), so the singular case keeps Jacobi. auto: from 3k rows in 2D, from 50k
+  // Jacobi runs to 30 s), so the singular case keeps Jacobi. auto: from 1k rows in 2D, from 50k
   // in 3D, where Jacobi's iterations (which grow with the cloud) cost more than the V-cycle
-  // (measured with c_S = 20 sqrt(g H): 2D dam break x1.0 at 1.25k points, x1.23 at 5k over the
-  // whole run; 3D x0.89 at 14k, and with 6 sqrt(g H) x1.1 at 64k, x1.7 at 216k rows;
+  // (2D dam break, the Krylov phase per step with Jacobi / AMG: 1.5 / 4.8 ms at 300 points,
+  // 7.0 / 4.7 ms at 1 250, 21 / 10 ms at 2 600, docs/decisions/036-cached-pair-weights-and-a-cheaper-amg-set-up.md;
+  // 3D x0.89 at 14k, and with 6 sqrt(g H) x1.1 at 64k, x1.7 at 216k rows,
   // docs/decisions/025-sound-speed-mach-0.1.md).
-  const Index amg_rows = Dim == 2 ? 3000 : 50000;
+  const Index amg_rows = Dim == 2 ? 1000 : 50000;
   const bool use_amg = !rep.singular && (st.preconditioner == Preconditioner::amg || (st.preconditioner == Preconditioner::automatic && n >= amg_rows));
   // The pressure, then (density_correction > 0) the position-only density correction's phi on
   // the same operator and preconditioner, from zero to a loose tolerance: it only has to take a

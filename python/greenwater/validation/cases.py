@@ -33,8 +33,8 @@ def _repo() -> Path:
     raise FileNotFoundError("cases/ not found: run from the greenwater repository")
 
 
-def load(name: str) -> dict:
-    with open(_repo() / "cases" / name / "case.json", encoding="utf-8") as f:
+def load(name: str, file: str = "case.json") -> dict:
+    with open(_repo() / "cases" / name / file, encoding="utf-8") as f:
         return json.load(f)
 
 
@@ -532,11 +532,14 @@ def ritter(out: Path, spacings=(0.02, 0.01, 0.005), times=(0.2, 0.4, 0.6), refle
 LNG_IMPULSE = 9668.0
 
 
-def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start: float = 15.0) -> dict:
-    """The swaying LNG tank section of thesis §5.5.3 (cases/lng_tank_2d, appendix J's input file as
-    printed: single precision, BDF2, 200 Krylov iterations): the average pressure impulse per period
-    at the sensor over the whole periods after ``start`` against table 5.3 (9668 Pa s), and the
-    sensor's pressure as a chart (lng_tank_pressure.png). ``spacing``: None keeps the file's 10 mm."""
+def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start: float = 15.0,
+             file: str = "case.json") -> dict:
+    """The swaying LNG tank section of thesis §5.5.3 (cases/lng_tank_2d): the average pressure
+    impulse per period at the sensor over the whole periods after ``start`` against table 5.3
+    (9668 Pa s), and the sensor's pressure as a chart (lng_tank_pressure.png, or
+    lng_tank_pressure_appendix_j.png). ``file``: case.json (greenwater's defaults) or
+    appendix_j.json (the thesis's input file as printed: single precision, BDF2, 200 Krylov
+    iterations). ``spacing``: None keeps the file's 10 mm."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -544,12 +547,13 @@ def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start
 
     from greenwater.statistics import impulse_per_period
 
-    case = load("lng_tank_2d")
+    case = load("lng_tank_2d", file)
     if spacing is not None:
         case["resolution"]["spacing"] = spacing
     dx = case["resolution"]["spacing"]
     case["end_time"] = until
-    tag = f"lng_tank_{1000 * dx:g}mm"
+    variant = "" if file == "case.json" else "_" + Path(file).stem
+    tag = f"lng_tank_{1000 * dx:g}mm{variant}"
     sim = _simulation(case, tag)
     wall, stopped = _run(sim, "LNG tank", until=until, output=out / tag)
     t, p = sim.probes["time"], sim.probes["tank.p0"]
@@ -557,8 +561,9 @@ def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start
     start = min(start, max(0.0, sim.time - period))
     stats = impulse_per_period(t, p, period, start)
     mean = stats["mean"]
-    capped = int(np.sum(np.asarray(sim.log["iterations"]) >= case["pressure_solver"]["max_iterations"]))
-    rec = _figures(f"LNG tank Δ={1000 * dx:g}mm", sim, wall, impulse_per_period_Pa_s=mean,
+    cap = int(sim.settings.max_iterations)  # the file's, or the default
+    capped = int(np.sum(np.asarray(sim.log["iterations"]) >= cap))
+    rec = _figures(f"LNG tank Δ={1000 * dx:g}mm{variant}", sim, wall, impulse_per_period_Pa_s=mean,
                    impulse_experiment_Pa_s=LNG_IMPULSE,
                    impulse_deviation=None if mean is None else mean / LNG_IMPULSE - 1,
                    periods_averaged=stats["periods"], impulse_std_Pa_s=stats["std"], statistics_start_s=start,
@@ -575,7 +580,7 @@ def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start
     ax.set_ylabel("sensor pressure [Pa]")
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    fig.savefig(out / "lng_tank_pressure.png", dpi=120)
+    fig.savefig(out / f"lng_tank_pressure{variant}.png", dpi=120)
     plt.close(fig)
     return rec
 
@@ -1265,8 +1270,11 @@ def main(argv=None) -> int:
             for file in ("case_inlet.json", "case.json", "case_flap.json", "case_source.json"):
                 records.append(wave_tank(out, spacing=0.04, until=12.0, file=file) if a.quick else
                                wave_tank(out, file=file))
-        elif name == "lng_tank":  # the file's 10 mm for 30 s; quick: 20 mm for two periods
-            records.append(lng_tank(out, spacing=0.02, until=6.5) if a.quick else lng_tank(out))
+        elif name == "lng_tank":  # 10 mm for 30 s, the defaults and appendix J's file; quick: 20 mm, two periods
+            if a.quick:
+                records.append(lng_tank(out, spacing=0.02, until=6.5))
+            else:
+                records += [lng_tank(out), lng_tank(out, file="appendix_j.json")]
         elif name == "ritter":  # quick: 20 mm only, the open-boundary check at 20 mm to 1.5 s
             records += (ritter(out, spacings=(0.02,), reflection_spacing=0.02, reflection_until=1.5) if a.quick
                         else ritter(out))

@@ -126,6 +126,79 @@ CsrMatrix<Real, B> multiply(const CsrMatrix<Real, B>& a, const CsrMatrix<Real, B
   return c;
 }
 
+/// R0 A P0 for the tentative prolongator P0 (one 1 per row, in the column agg[i]; no entry for
+/// rows outside every aggregate, agg[i] < 0) and R0 = P0^T (row I: the members of aggregate I in
+/// increasing order): row I of the coarse matrix sums the rows of A of I's members by the
+/// aggregates of their columns. The same sums in the same order as
+/// multiply(r0, multiply(a, p0)) (each member row's entries by aggregate, in the row's order, then
+/// the members in turn), so bitwise the same matrix, without forming A P0 and sorting its rows.
+template <class Real, class B>
+CsrMatrix<Real, B> galerkin_plain(const CsrMatrix<Real, B>& a, const CsrMatrix<Real, B>& r0, const std::vector<Index>& agg,
+                                  Index count) {
+  struct Scratch {
+    std::vector<std::int64_t> mark_row, mark_total;
+    std::vector<Real> row, total;
+    std::vector<Index> row_cols, total_cols;
+    std::int64_t stamp = 0;
+    void fit(Index n) {
+      if (static_cast<Index>(mark_row.size()) < n) {
+        mark_row.assign(static_cast<std::size_t>(n), -1);
+        mark_total.assign(static_cast<std::size_t>(n), -1);
+        row.assign(static_cast<std::size_t>(n), Real(0));
+        total.assign(static_cast<std::size_t>(n), Real(0));
+      }
+    }
+  };
+  std::vector<std::vector<Index>> cols(static_cast<std::size_t>(count));
+  std::vector<std::vector<Real>> vals(static_cast<std::size_t>(count));
+  parallel_for_dynamic(backend::OpenMP{}, count, [&](Index I) {
+    thread_local Scratch s;
+    s.fit(count);
+    const std::int64_t coarse_stamp = ++s.stamp;
+    s.total_cols.clear();
+    for (Index m = r0.offsets[I]; m < r0.offsets[I + 1]; ++m) {
+      const Index i = r0.columns[m];
+      const std::int64_t row_stamp = ++s.stamp;
+      s.row_cols.clear();
+      for (Index k = a.offsets[i]; k < a.offsets[i + 1]; ++k) {  // (A P0)_i
+        const Index J = agg[static_cast<std::size_t>(a.columns[k])];
+        if (J < 0) continue;
+        if (s.mark_row[J] != row_stamp) {
+          s.mark_row[J] = row_stamp;
+          s.row[J] = Real(0);
+          s.row_cols.push_back(J);
+        }
+        s.row[J] += a.values[k];
+      }
+      for (Index J : s.row_cols) {  // += r0_Ii (A P0)_iJ, r0_Ii = 1
+        if (s.mark_total[J] != coarse_stamp) {
+          s.mark_total[J] = coarse_stamp;
+          s.total[J] = Real(0);
+          s.total_cols.push_back(J);
+        }
+        s.total[J] += s.row[J];
+      }
+    }
+    std::sort(s.total_cols.begin(), s.total_cols.end());
+    auto& c = cols[static_cast<std::size_t>(I)];
+    auto& v = vals[static_cast<std::size_t>(I)];
+    c.assign(s.total_cols.begin(), s.total_cols.end());
+    v.resize(c.size());
+    for (std::size_t e = 0; e < c.size(); ++e) v[e] = s.total[c[e]];
+  });
+  CsrMatrix<Real, B> out;
+  out.rows = count;
+  out.offsets.assign(static_cast<std::size_t>(count) + 1, 0);
+  for (Index I = 0; I < count; ++I) out.offsets[I + 1] = out.offsets[I] + static_cast<Index>(cols[static_cast<std::size_t>(I)].size());
+  out.columns.resize(static_cast<std::size_t>(out.offsets[count]));
+  out.values.resize(static_cast<std::size_t>(out.offsets[count]));
+  parallel_for(backend::OpenMP{}, count, [&](Index I) {
+    std::copy(cols[static_cast<std::size_t>(I)].begin(), cols[static_cast<std::size_t>(I)].end(), out.columns.begin() + out.offsets[I]);
+    std::copy(vals[static_cast<std::size_t>(I)].begin(), vals[static_cast<std::size_t>(I)].end(), out.values.begin() + out.offsets[I]);
+  });
+  return out;
+}
+
 template <class Real, class B>
 CsrMatrix<Real, B> transpose(const CsrMatrix<Real, B>& a, Index cols) {
   CsrMatrix<Real, B> t;
@@ -331,7 +404,7 @@ class AmgPreconditioner {
     }
     if (!options_.smoothed_prolongation) {  // P = P0: the Galerkin product only sums entries by aggregate
       Matrix r0 = amg_detail::transpose(p0, count);
-      Matrix coarse0 = amg_detail::multiply(r0, amg_detail::multiply(a, p0, count), count);
+      Matrix coarse0 = amg_detail::galerkin_plain(a, r0, agg, count);
       f.p = std::move(p0);
       f.r = std::move(r0);
       f.bc.assign(static_cast<std::size_t>(count), Real(0));
