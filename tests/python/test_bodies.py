@@ -227,15 +227,16 @@ def test_the_appendix_j_file_runs_unchanged_on_the_cpu(tmp_path, capsys):
 
 
 def test_the_lng_tank_impulse_at_a_coarse_spacing(tmp_path):
-    # greenwater validate lng_tank --quick: appendix J's file at 20 mm for two periods (3 800
-    # points, about 30 s); measured 9175 Pa s over the second period against the experiment's
-    # 9668 after 15 s (table 5.3; the file's 10 mm for 30 s is `validate lng_tank`)
+    # greenwater validate lng_tank --quick: case.json (the defaults) at 20 mm for two periods
+    # (3 800 points, about 27 s); measured 8834 Pa s over the second period against the
+    # experiment's 9668 after 15 s (table 5.3; over 30 s at 20 mm 9519 Pa s, -1.5 %; 10 mm for
+    # 30 s, the defaults and appendix J's file, is `validate lng_tank`)
     from greenwater.validation.cases import lng_tank
 
     rec = lng_tank(tmp_path, spacing=0.02, until=6.5)
     assert rec["stopped"] is None and rec["periods_averaged"] == 1
     assert abs(rec["impulse_deviation"]) < 0.3
-    assert rec["solves_at_iteration_cap"] == 0  # the file's 200 iterations suffice
+    assert rec["solves_at_iteration_cap"] == 0
     assert rec["volume_drift_max"] < 0.02
     assert (tmp_path / "lng_tank_pressure.png").exists()
 

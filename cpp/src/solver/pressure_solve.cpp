@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/krylov/amg.hpp"
@@ -48,7 +49,8 @@ void FluidSolver<Dim, Real, B>::solve_pressure(StepReport& rep) {
     }
   };
   if (use_amg) {
-    both(krylov::AmgPreconditioner<Real, B>(state_.poisson->assemble()));
+    if constexpr (std::is_same_v<Real, double>) both(krylov::SinglePrecisionAmg<B>(state_.poisson->assemble()));
+    else both(krylov::AmgPreconditioner<Real, B>(state_.poisson->assemble()));
   } else if (st.preconditioner != Preconditioner::none) {
     both(krylov::JacobiPreconditioner<Real, B>(*state_.poisson));
   } else {
