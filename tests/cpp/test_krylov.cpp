@@ -245,39 +245,6 @@ TEST(Krylov, AlgebraicMultigridSolvesSmallSystemsDirectly) {
   EXPECT_LT(max_diff(x, exact), 1e-9);
 }
 
-TEST(Krylov, SinglePrecisionCycleInADoublePrecisionSolve) {
-  // The V-cycle in float (SinglePrecisionAmg) preconditions a double-precision solve: to the
-  // pressure solve's default 1e-6 in as many iterations as the double cycle (give or take one),
-  // and on to 1e-10, far below the float's rounding, in at most 10 % more (measured: 38 against 36)
-  const CsrMatrix<double> a = convection_diffusion(96, 20.0, 10.0);
-  const Index n = a.rows;
-  std::vector<double> exact(n), b(n);
-  for (Index i = 0; i < n; ++i) exact[i] = std::sin(0.05 * i) + std::cos(0.003 * i);
-  a.apply(exact.data(), b.data());
-  krylov::Control c;
-  c.tolerance = 1e-10;
-  c.max_iterations = 500;
-  krylov::AmgOptions o;
-  o.coarsest = 150;
-  std::vector<double> xd(n, 0.0), xs(n, 0.0);
-  const krylov::AmgPreconditioner<double> md(a, o);
-  const krylov::SinglePrecisionAmg<> ms(a, o);
-  EXPECT_EQ(ms.levels(), md.levels());
-  const krylov::Result rd = krylov::solve(krylov::Method::qmrcgstab, a, md, b.data(), xd.data(), c);
-  const krylov::Result rs = krylov::solve(krylov::Method::qmrcgstab, a, ms, b.data(), xs.data(), c);
-  EXPECT_TRUE(rd.converged() && rs.converged()) << rs.message;
-  EXPECT_LE(rs.iterations, int(1.1 * rd.iterations) + 1);
-  EXPECT_LT(max_diff(xs, exact), 1e-7);
-  krylov::Control loose = c;
-  loose.tolerance = 1e-6;
-  std::fill(xd.begin(), xd.end(), 0.0);
-  std::fill(xs.begin(), xs.end(), 0.0);
-  const krylov::Result ld = krylov::solve(krylov::Method::qmrcgstab, a, md, b.data(), xd.data(), loose);
-  const krylov::Result ls = krylov::solve(krylov::Method::qmrcgstab, a, ms, b.data(), xs.data(), loose);
-  EXPECT_TRUE(ld.converged() && ls.converged()) << ls.message;
-  EXPECT_LE(ls.iterations, ld.iterations + 1);
-}
-
 TEST(Krylov, AlgebraicMultigridInSinglePrecision) {
   const CsrMatrix<double> ad = convection_diffusion(64, 20.0, 10.0);
   CsrMatrix<float> a;

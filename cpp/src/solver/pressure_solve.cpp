@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <stdexcept>
-#include <type_traits>
 
 #include "greenwater/krylov.hpp"
 #include "greenwater/krylov/amg.hpp"
@@ -49,8 +48,7 @@ void FluidSolver<Dim, Real, B>::solve_pressure(StepReport& rep) {
     }
   };
   if (use_amg) {
-    if constexpr (std::is_same_v<Real, double>) both(krylov::SinglePrecisionAmg<B>(state_.poisson->assemble()));
-    else both(krylov::AmgPreconditioner<Real, B>(state_.poisson->assemble()));
+    both(krylov::AmgPreconditioner<Real, B>(state_.poisson->assemble()));
   } else if (st.preconditioner != Preconditioner::none) {
     both(krylov::JacobiPreconditioner<Real, B>(*state_.poisson));
   } else {

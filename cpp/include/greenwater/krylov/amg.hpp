@@ -254,18 +254,6 @@ struct AddScaled {
   GW_HOST_DEVICE void operator()(Index i) const { x[i] += c * y[i]; }
 };
 
-/// f[i] = float(d[i]) and back.
-struct Round {
-  const double* d;
-  float* f;
-  GW_HOST_DEVICE void operator()(Index i) const { f[i] = float(d[i]); }
-};
-struct Widen {
-  const float* f;
-  double* d;
-  GW_HOST_DEVICE void operator()(Index i) const { d[i] = double(f[i]); }
-};
-
 }  // namespace amg_detail
 
 template <class Real, class B = backend::OpenMP>
@@ -508,44 +496,6 @@ class AmgPreconditioner {
   std::vector<Level> levels_;
   Eigen::PartialPivLU<Eigen::MatrixXd> coarse_lu_;
   bool direct_ = true;
-};
-
-/// The V-cycle in single precision for a solve in double precision: the hierarchy is built from
-/// the matrix rounded to float, so the cycle's CSR products move 12 bytes a non-zero instead of
-/// 20 (its values and the vectors it gathers), and r and z are converted at each application. A
-/// preconditioner only approximates A^-1; the Krylov method still converges to its tolerance in
-/// double precision (docs/decisions/036-cached-pair-weights-and-a-cheaper-amg-set-up.md).
-template <class B = backend::OpenMP>
-class SinglePrecisionAmg {
- public:
-  using backend_type = B;
-  explicit SinglePrecisionAmg(const CsrMatrix<double, B>& a, AmgOptions o = {})
-      : amg_(rounded(a), o), r_(static_cast<std::size_t>(a.rows)), z_(static_cast<std::size_t>(a.rows)) {}
-
-  Index size() const { return amg_.size(); }
-  int levels() const { return amg_.levels(); }
-
-  void apply(const double* r, double* z) const {
-    float* rf = r_.data();
-    float* zf = z_.data();
-    const Index n = amg_.size();
-    parallel_for(B{}, n, amg_detail::Round{r, rf});
-    amg_.apply(rf, zf);
-    parallel_for(B{}, n, amg_detail::Widen{zf, z});
-  }
-
- private:
-  static CsrMatrix<float, B> rounded(const CsrMatrix<double, B>& a) {
-    CsrMatrix<float, B> f;
-    f.rows = a.rows;
-    f.offsets = a.offsets;
-    f.columns = a.columns;
-    f.values.assign(a.values.begin(), a.values.end());
-    return f;
-  }
-
-  AmgPreconditioner<float, B> amg_;
-  mutable std::vector<float> r_, z_;
 };
 
 }  // namespace gw::krylov
