@@ -563,7 +563,7 @@ def lng_tank(out: Path, spacing: float | None = None, until: float = 30.0, start
     mean = stats["mean"]
     cap = int(sim.settings.max_iterations)  # the file's, or the default
     capped = int(np.sum(np.asarray(sim.log["iterations"]) >= cap))
-    rec = _figures(f"LNG tank Δ={1000 * dx:g}mm{variant}", sim, wall, impulse_per_period_Pa_s=mean,
+    rec = _figures(f"LNG tank Δ={1000 * dx:g}mm" + ("" if file == "case.json" else f" ({file})"), sim, wall, impulse_per_period_Pa_s=mean,
                    impulse_experiment_Pa_s=LNG_IMPULSE,
                    impulse_deviation=None if mean is None else mean / LNG_IMPULSE - 1,
                    periods_averaged=stats["periods"], impulse_std_Pa_s=stats["std"], statistics_start_s=start,
