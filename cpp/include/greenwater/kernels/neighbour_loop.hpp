@@ -28,6 +28,8 @@ GW_HOST_DEVICE inline void for_each_weighted_neighbour(const NeighbourView& nb, 
                                                        const Vec<Dim, Real>& xi, const Real* weight, Real inv_radius,
                                                        Body&& body) {
   const Index end = nb.offsets[i + 1];
+  // two loops, not a select per pair: with `weight ? weight[k] : K::w(...)` the compiler evaluates
+  // W on every pair anyway (the spiked gradient 0.8 -> 2.2 ms at 20k points)
   if (weight) {
     for (Index k = nb.offsets[i]; k < end; ++k) {
       const Index j = nb.indices[k];
