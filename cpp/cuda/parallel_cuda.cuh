@@ -38,6 +38,11 @@ void parallel_for_dynamic(backend::Cuda b, Index n, const Kernel& kernel) {
   parallel_for(b, n, kernel);
 }
 
+template <class Kernel>
+void parallel_for_streaming(backend::Cuda b, Index n, const Kernel& kernel) {
+  parallel_for(b, n, kernel);
+}
+
 template <class T, class Term>
 __global__ void launch_block_sums(Index n, Index blocks, Term term, T* partial) {
   const Index b = static_cast<Index>(blockIdx.x) * static_cast<Index>(blockDim.x) + static_cast<Index>(threadIdx.x);

@@ -12,7 +12,7 @@ namespace gw {
 double stream_triad_bandwidth(std::size_t n, int repeats) {
   const Index m = static_cast<Index>(n);
   std::vector<double> a(n), b(n), c(n);
-  parallel_for(backend::OpenMP{}, m, [&](Index i) {  // first touch by the threads that use the pages
+  parallel_for_streaming(backend::OpenMP{}, m, [&](Index i) {  // first touch by the threads that use the pages
     a[i] = 0.0;
     b[i] = 1.0;
     c[i] = 2.0;
@@ -23,7 +23,7 @@ double stream_triad_bandwidth(std::size_t n, int repeats) {
     double* pa = a.data();
     const double* pb = b.data();
     const double* pc = c.data();
-    parallel_for(backend::OpenMP{}, m, [=](Index i) { pa[i] = pb[i] + 3.0 * pc[i]; });
+    parallel_for_streaming(backend::OpenMP{}, m, [=](Index i) { pa[i] = pb[i] + 3.0 * pc[i]; });
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rates.push_back(24.0 * double(n) / t);
   }

@@ -141,6 +141,8 @@ statistics.event_threshold         Pa: a probe's impact event is where its press
 output.checkpoint_interval         simulated seconds between checkpoints (checkpoint_NNNNN.npz in the
                                    results folder, NNNNN the step; see greenwater.checkpoint) [None]
 patches.NAME                       the bounding surfaces; at least one of type "solid" (below)
+tank                               appendix J's external open boundaries: {"min", "max"} (d-vectors), a
+                                   box whose every face is an open boundary (below) [None]
 waves                              the far field relaxation zones and inlets take as target (greenwater.waves):
                                    theory "airy" | "stokes2" | "fenton" (height, period, depth; fenton:
                                    steep waves up to breaking, order [10] Fourier terms) | "irregular" (hs,
@@ -233,7 +235,10 @@ frame              the frame the body's case is solved in: "inertial" (its walls
 The motions of one body add up (displacements add, rotations compose). Python's
 ``Simulation.bodies[NAME].set_motion(callable)`` gives any other law.
 
-Not supported yet, and refused with a message saying so: the top-level ``tank`` (open boundaries).
+The top-level ``tank`` (appendix J: "external open boundaries") is the box min-max (d-vectors,
+required) as an open patch: fluid leaves through every face of it (patch type "open"). It joins
+the patches as ``tank``, or as ``open_tank`` where a patch is already called ``tank`` (appendix
+J's LNG case names its walls so).
 """
 
 from __future__ import annotations
@@ -285,6 +290,7 @@ CASE_DEFAULTS = {
               "spectrum": "jonswap", "gamma": 3.3, "components": 200, "seed": 1, "velocity": None, "order": 10,
               "return_current": False, "ramp": 0.0},
     "momentum_source": {"centre": REQUIRED, "width": REQUIRED, "ramp": None},
+    "tank": {"min": REQUIRED, "max": REQUIRED},
     "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
@@ -307,15 +313,13 @@ FREE_FIELDS = ("mass", "density", "inertia", "initial_velocity", "initial_angula
 #: The names of the degrees of freedom, translations then rotations.
 DEGREES_OF_FREEDOM = {2: ("x", "y", "rz"), 3: ("x", "y", "z", "rx", "ry", "rz")}
 _UNSUPPORTED = {
-    "tank": ("open boundaries are not supported yet; remove the field (an absorbing relaxation zone, "
-             "relaxation_zones.NAME.target \"still\", in front of a wall takes outgoing waves out)"),
     "lambda_v": "removed: the wall-normal velocity feedback (3.74) was measured no better than (3.75) with lambda_b alone; delete the field",
     "take_back": 'replaced by reordering.velocity: "keep" (the default), "take_back" (what true meant) or "projection"',
 }
 _SECTIONS = ("fluid", "pressure_solver", "integration", "domain", "resolution", "reordering",
              "free_surface", "divergence_damping", "output", "statistics")
-_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "probes", "wave_probes", "waves", "relaxation_zones",
-               "momentum_sources")
+_TOP_FIELDS = (*CASE_DEFAULTS[""], *_SECTIONS, "patches", "tank", "probes", "wave_probes", "waves",
+               "relaxation_zones", "momentum_sources")
 #: waves.theory -> the fields it needs
 WAVE_THEORIES = {"airy": ("height", "period", "depth"), "stokes2": ("height", "period", "depth"),
                  "fenton": ("height", "period", "depth"),
@@ -554,7 +558,7 @@ class _Validator:
         else:
             self.d = self.int_choice("dimensions", raw["dimensions"], {2: "2D", 3: "3D"})
         if self.d is None:  # every vector's length depends on it: report unknown fields and stop
-            self.obj("", raw, _TOP_FIELDS, unsupported=("tank",))
+            self.obj("", raw, _TOP_FIELDS)
             return {}
 
         top, _ = self.section("", raw, {
@@ -563,7 +567,7 @@ class _Validator:
             "device": lambda p, x: self.device(p, x),
             "gravity": self.vector,
             "end_time": lambda p, x: self.optional_positive(p, x, "s"),
-        }, extra=_TOP_FIELDS[len(CASE_DEFAULTS[""]):], unsupported=("tank",))
+        }, extra=_TOP_FIELDS[len(CASE_DEFAULTS[""]):])
         case = {k: top[k] for k in CASE_DEFAULTS[""]}
         if "name" not in raw:
             case["name"] = default_name
@@ -617,6 +621,8 @@ class _Validator:
             "event_threshold": lambda p, x: None if x is None else self.number(p, x, unit="Pa"),
         })
         case["patches"] = self.patches(raw.get("patches"), "patches" in raw)
+        if "tank" in raw:
+            self.open_tank(raw["tank"], case["patches"])
 
         case["bodies"] = self.bodies(case["patches"])
 
@@ -834,6 +840,24 @@ class _Validator:
         if not any(p.get("type") == "solid" for p in out.values()):
             self.error("patches", "at least one patch of type \"solid\" is required (the walls that hold the fluid)")
         return out
+
+    def open_tank(self, raw, patches):
+        """Appendix J's ``tank``: the box of the external open boundaries, added to ``patches`` as an
+        open box patch named ``tank`` (``open_tank`` where a patch has that name)."""
+        tank, given = self.section("tank", raw, {"min": self.vector, "max": self.vector})
+        if not given or tank["min"] is None or tank["max"] is None:
+            return
+        if not all(a < b for a, b in zip(tank["min"], tank["max"])):
+            self.error("tank.max", f"must be greater than min in every coordinate (min = {tank['min']}, "
+                                   f"max = {tank['max']})")
+            return
+        name = next((n for n in ("tank", "open_tank") if n not in patches), None)
+        if name is None:
+            self.error("tank", "patches named 'tank' and 'open_tank' exist; rename one (the tank's open box "
+                               "joins the patches under the first of these names that is free)")
+            return
+        patches[name] = self.patch("tank", {"type": "open", "geometry": "box", "min": given["min"],
+                                            "max": given["max"]})
 
     def patch(self, path, raw):
         every = tuple(CASE_DEFAULTS["patch"]) + tuple(f for fs in _GEOMETRY_FIELDS.values() for f in fs)

@@ -145,9 +145,11 @@ class Simulation:
         if c["domain"]["min"] is not None:
             lo = np.maximum(lo, c["domain"]["min"])
             hi = np.minimum(hi, c["domain"]["max"])
-        # The lattice's cell faces line up with the lowest patch coordinate (a box tank's walls), and
-        # the box spans a whole number of cells, so an L x H tank holds (L/Delta)(H/Delta) points.
-        wall_lo, _ = world_bounds(c, types=("solid", "open", "inlet"))
+        # The lattice's cell faces line up with the lowest wall or inlet coordinate (a box tank's
+        # walls; not an open boundary's, which the fluid does not stand on, e.g. appendix J's tank
+        # box around the walls), and the box spans a whole number of cells, so an L x H tank holds
+        # (L/Delta)(H/Delta) points.
+        wall_lo, _ = world_bounds(c, types=("solid", "inlet"))
         lo = wall_lo - self.spacing * np.ceil((wall_lo - lo) / self.spacing + 2)
         hi = lo + np.ceil((hi - lo) / self.spacing + 2) * self.spacing
         _check_lattice(lo, hi, self.spacing, self.dtype)

@@ -129,11 +129,28 @@ def test_thesis_example_validates():
     assert c["probes"] == [[1.656, 0.152]] and c["probe_names"] == ["tank.p0"] and c["probe_patches"] == ["tank"]
 
 
-def test_open_boundaries_are_refused_for_now():
+def test_appendix_j_tank_is_an_open_box_patch():
+    # the thesis's example names its walls "tank": the open box joins the patches as "open_tank"
     raw = copy.deepcopy(THESIS_EXAMPLE)
-    raw["tank"] = {"min": [0, 0], "max": [1, 1]}
-    errors = errors_of(raw)
-    assert any(e.startswith("tank: open boundaries are not supported yet") for e in errors)
+    raw["tank"] = {"min": [-2.5, -0.5], "max": [2.5, 3.5]}
+    c = validate_case(raw)
+    box = c["patches"]["open_tank"]
+    assert box["type"] == "open" and box["geometry"] == "box"
+    assert box["min"] == [-2.5, -0.5] and box["max"] == [2.5, 3.5]
+    assert box["wall"] is None and c["patches"]["tank"]["type"] == "solid"
+    c = validate_case(case_2d(patches={"walls": case_2d()["patches"]["tank"]}, tank={"min": [-1, -1], "max": [2, 2]}))
+    assert c["patches"]["tank"]["type"] == "open"
+
+
+def test_appendix_j_tank_errors_name_the_field():
+    errors = errors_of(case_2d(tank={"min": [0, 0]}))
+    assert "tank.max: required field is missing" in errors
+    errors = errors_of(case_2d(tank={"min": [0, 0], "max": [1, -1]}))
+    assert any(e.startswith("tank.max: must be greater than min") for e in errors), errors
+    errors = errors_of(case_2d(tank={"min": [0, 0], "max": [1, 1], "faces": "all"}))
+    assert any(e.startswith("tank.faces: unknown field") for e in errors), errors
+    errors = errors_of(case_2d(tank={"min": [0, 0, 0], "max": [1, 1, 1]}))
+    assert any(e.startswith("tank.min") for e in errors), errors
 
 
 def test_patch_probes_follow_the_global_ones():

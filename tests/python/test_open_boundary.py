@@ -41,3 +41,26 @@ def test_ritter_dam_break_leaves_through_the_open_end(tmp_path):
     assert open_end["depth_difference_max_h0"] < 0.05  # ... and nothing came back
     for chart in ("ritter_depth.png", "ritter_convergence.png", "ritter_open_boundary.png"):
         assert (tmp_path / chart).stat().st_size > 0
+
+
+def test_appendix_j_tank_box_is_the_same_open_boundary_as_the_patch():
+    # Ritter's channel with its open end given as appendix J's top-level tank (a box whose right
+    # face is the outlet; the other faces lie away from the water): the same points as the open
+    # patch, point for point, while the water leaves
+    import copy
+
+    import numpy as np
+
+    import greenwater as gw
+
+    base = cases.load("ritter_open_2d")
+    base["resolution"]["spacing"] = 0.02
+    tank = copy.deepcopy(base)
+    del tank["patches"]["outlet"]
+    tank["tank"] = {"min": [-0.05, -0.05], "max": [3.0, 1.0]}
+    runs = [gw.Simulation(base), gw.Simulation(tank)]
+    assert runs[1].case["patches"]["tank"]["type"] == "open"
+    for sim in runs:
+        sim.run(until=1.4, progress=False)
+    assert len(runs[0].positions) < 480  # 500 at the start
+    assert np.array_equal(runs[0].positions, runs[1].positions)

@@ -27,8 +27,13 @@ struct Cuda {};
 constexpr const char* backend_name(backend::OpenMP) { return "openmp"; }
 constexpr const char* backend_name(backend::Cuda) { return "cuda"; }
 
-/// Loops shorter than this run on the calling thread: a parallel region costs more than they do.
-constexpr Index parallel_threshold = 4096;
+/// Loops shorter than these run on the calling thread, where a parallel region (about a
+/// microsecond to wake and join the threads) costs more than the loop: per-point loops over
+/// neighbours or matrix rows (tens of ns an index) from 256, streaming vector loops (a few flops
+/// an index) from 4096. With one threshold of 4096 a 1 250-point dam break ran its whole step on
+/// one thread (docs/decisions/037-parallel-thresholds-by-work-per-index.md).
+constexpr Index parallel_threshold = 256;
+constexpr Index streaming_parallel_threshold = 4096;
 
 /// Block size of deterministic reductions. Fixed: changing it changes round-off, not results' meaning.
 constexpr Index reduction_block = 2048;
@@ -36,6 +41,13 @@ constexpr Index reduction_block = 2048;
 template <class Kernel>
 void parallel_for(backend::OpenMP, Index n, const Kernel& kernel) {
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
+  for (Index i = 0; i < n; ++i) kernel(i);
+}
+
+/// parallel_for for streaming loops (vector updates: a few flops an index).
+template <class Kernel>
+void parallel_for_streaming(backend::OpenMP, Index n, const Kernel& kernel) {
+#pragma omp parallel for schedule(static) if (n > streaming_parallel_threshold)
   for (Index i = 0; i < n; ++i) kernel(i);
 }
 
@@ -51,7 +63,7 @@ template <class T, class Term>
 T parallel_sum(backend::OpenMP, Index n, const Term& term) {
   const Index blocks = (n + reduction_block - 1) / reduction_block;
   std::vector<T> partial(static_cast<std::size_t>(blocks), T(0));
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+#pragma omp parallel for schedule(static) if (n > streaming_parallel_threshold)
   for (Index b = 0; b < blocks; ++b) {
     const Index end = (b + 1) * reduction_block < n ? (b + 1) * reduction_block : n;
     T s(0);

@@ -111,7 +111,7 @@ std::vector<Real> pbd_correct(std::vector<Vec<Dim, Real>>& fluid, const std::vec
     parallel_for(B{}, nf, PbdConstraintKernel<Dim, Real>{cloud, inv_rest, target, eps, two_sided, rho.data(),
                                                          lambda.data(), pair_factor.data()});
     parallel_for(B{}, nf, PbdDisplacementKernel<Dim, Real>{cloud, inv_rest, max_step, s.min_pair, lambda.data(), pair_factor.data(), dx.data()});
-    parallel_for(B{}, nf, PbdMoveKernel<Dim, Real>{dx.data(), x.data()});
+    parallel_for_streaming(B{}, nf, PbdMoveKernel<Dim, Real>{dx.data(), x.data()});
   }
   parallel_for(B{}, nf, PbdDensityKernel<Dim, Real>{cloud, rho.data()});
   std::copy(x.begin(), x.begin() + nf, fluid.begin());

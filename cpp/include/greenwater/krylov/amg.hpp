@@ -456,7 +456,7 @@ class AmgPreconditioner {
     if (l + 1 == static_cast<int>(levels_.size()) && !direct_) {
       const Real w = Real(options_.smoother_weight);
       const Real* inv = lv.inv_diag.data();
-      parallel_for(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
+      parallel_for_streaming(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
       for (int s = 1; s < 10; ++s) smooth(lv, b, x);
       return;
     }
@@ -470,15 +470,15 @@ class AmgPreconditioner {
     const Real w = Real(options_.smoother_weight);
     const Real* inv = lv.inv_diag.data();
     Real* res = lv.res.data();
-    parallel_for(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
+    parallel_for_streaming(B{}, n, amg_detail::JacobiStart<Real>{w, inv, b, x});
     for (int s = 1; s < options_.smoothing_steps; ++s) smooth(lv, b, x);
     lv.a.apply(x, res);
-    parallel_for(B{}, n, amg_detail::ResidualInPlace<Real>{b, res});
+    parallel_for_streaming(B{}, n, amg_detail::ResidualInPlace<Real>{b, res});
     lv.r.apply(res, lv.bc.data());
     cycle(l + 1, lv.bc.data(), lv.xc.data());
     lv.p.apply(lv.xc.data(), res);
     const Real over = Real(options_.smoothed_prolongation ? 1.0 : options_.over_correction);
-    parallel_for(B{}, n, amg_detail::AddScaled<Real>{over, res, x});
+    parallel_for_streaming(B{}, n, amg_detail::AddScaled<Real>{over, res, x});
     for (int s = 0; s < options_.smoothing_steps; ++s) smooth(lv, b, x);
   }
 
@@ -489,7 +489,7 @@ class AmgPreconditioner {
     lv.a.apply(x, res);
     const Real w = Real(options_.smoother_weight);
     const Real* inv = lv.inv_diag.data();
-    parallel_for(B{}, n, amg_detail::JacobiSweep<Real>{w, inv, b, res, x});
+    parallel_for_streaming(B{}, n, amg_detail::JacobiSweep<Real>{w, inv, b, res, x});
   }
 
   AmgOptions options_;

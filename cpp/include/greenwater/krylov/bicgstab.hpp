@@ -48,7 +48,7 @@ Result bicgstab(const Op& a, const Pre& m, const Real* b, Real* x, const Control
       const Real* a1 = ph.data();
       const Real* a2 = sh.data();
       const Real al = Real(alpha), om = Real(omega);
-      parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { xp[i] += al * a1[i] + om * a2[i]; });
+      parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { xp[i] += al * a1[i] + om * a2[i]; });
     }
     copy<B>(n, s.data(), r.data());
     axpby<B>(n, -omega, t.data(), 1.0, r.data());

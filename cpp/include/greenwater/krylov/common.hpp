@@ -70,7 +70,7 @@ struct IdentityPreconditioner {
   using backend_type = B;
   Index n;
   void apply(const Real* r, Real* z) const {
-    parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { z[i] = r[i]; });
+    parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { z[i] = r[i]; });
   }
 };
 
@@ -86,7 +86,7 @@ struct JacobiPreconditioner {
   }
   void apply(const Real* r, Real* z) const {
     const Real* m = inverse_diagonal.data();
-    parallel_for(B{}, static_cast<Index>(inverse_diagonal.size()), [=] GW_HOST_DEVICE(Index i) { z[i] = m[i] * r[i]; });
+    parallel_for_streaming(B{}, static_cast<Index>(inverse_diagonal.size()), [=] GW_HOST_DEVICE(Index i) { z[i] = m[i] * r[i]; });
   }
 };
 
@@ -106,19 +106,19 @@ double norm(Index n, const Real* a) {
 template <class B = backend::OpenMP, class Real>
 void axpby(Index n, double a, const Real* x, double b, Real* y) {
   const Real ar = Real(a), br = Real(b);
-  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = ar * x[i] + br * y[i]; });
+  parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = ar * x[i] + br * y[i]; });
 }
 
 /// p = r + beta (p - omega v): the search direction of BiCGStab and QMRCGStab.
 template <class B = backend::OpenMP, class Real>
 void bicg_direction(Index n, const Real* r, const Real* v, double beta, double omega, Real* p) {
   const Real bt = Real(beta), om = Real(omega);
-  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { p[i] = r[i] + bt * (p[i] - om * v[i]); });
+  parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { p[i] = r[i] + bt * (p[i] - om * v[i]); });
 }
 
 template <class B = backend::OpenMP, class Real>
 void copy(Index n, const Real* x, Real* y) {
-  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = x[i]; });
+  parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { y[i] = x[i]; });
 }
 
 /// r = b - A x; returns ||r||.
@@ -127,7 +127,7 @@ double residual(const Op& a, const Real* b, const Real* x, Real* r) {
   using B = backend_of_t<Op>;
   const Index n = a.size();
   a.apply(x, r);
-  parallel_for(B{}, n, [=] GW_HOST_DEVICE(Index i) { r[i] = b[i] - r[i]; });
+  parallel_for_streaming(B{}, n, [=] GW_HOST_DEVICE(Index i) { r[i] = b[i] - r[i]; });
   return norm<B>(n, r);
 }
 
