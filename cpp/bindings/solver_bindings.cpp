@@ -279,8 +279,11 @@ void bind(py::module_& m, const std::string& suffix) {
           "add_relaxation_zone",
           [](S& s, const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi, int axis,
              int outer_side, const std::string& weighting, double beta, const std::string& target,
-             const py::object& field, const std::vector<double>& origin, bool velocity, bool source, double rate) {
+             const py::object& field, const std::vector<double>& origin, bool velocity, bool source, double rate,
+             Index patch, double width) {
             RelaxationZone<Dim> z;
+            z.patch = patch;
+            z.width = width;
             z.name = name;
             if (lo.size() != Dim || hi.size() != Dim || origin.size() != Dim)
               throw py::value_error("relaxation zone '" + name + "': min, max and origin need " + std::to_string(Dim) +
@@ -308,9 +311,11 @@ void bind(py::module_& m, const std::string& suffix) {
           },
           py::arg("name"), py::arg("min"), py::arg("max"), py::arg("axis"), py::arg("outer_side"), py::arg("weighting"),
           py::arg("beta"), py::arg("target"), py::arg("field"), py::arg("origin"), py::arg("velocity"), py::arg("source"), py::arg("rate") = 0.0,
+          py::arg("patch") = -1, py::arg("width") = 0.0,
           "A relaxation zone (relaxation_zone.hpp, (3.101)): the box min-max whose outer face is at max[axis] "
-          "(outer_side +1) or min[axis] (-1); target far_field (field: a _core.waves.WaveField, None: still water, "
-          "evaluated at x - origin) or outgoing")
+          "(outer_side +1) or min[axis] (-1), or (patch >= 0, a solid patch's index) the band within width of that "
+          "patch inside the box; target far_field (field: a _core.waves.WaveField, None: still water, evaluated at "
+          "x - origin) or outgoing")
       .def(
           "set_gravity",
           [](S& s, const py::array& g) { s.set_gravity(points_of<Dim, Real>(g.attr("reshape")(1, Dim), "gravity")[0]); },

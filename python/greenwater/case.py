@@ -157,9 +157,11 @@ waves                              the far field relaxation zones and inlets tak
                                    (as in a closed tank; an irregular sea's averaged over 256 peak
                                    periods), so an inlet feeds no net volume [false]; ramp: seconds over which the far field grows from rest by a
                                    half-cosine (a wave switched on at once jolts still water) [0]
-relaxation_zones.NAME              a box in which the fluid velocity is blended with a target by (3.101):
-                                   min, max (d-vectors); outer, the face where the target is imposed
-                                   fully ("-x" | "+x" | "-y" | "+y" | "-z" | "+z"); target "waves" (the
+relaxation_zones.NAME              a zone in which the fluid velocity is blended with a target by (3.101):
+                                   a box, min, max (d-vectors) and outer, the face where the target is
+                                   imposed fully ("-x" | "+x" | "-y" | "+y" | "-z" | "+z"); or a band
+                                   along a solid, open or inlet patch, patch (its name) and width (m),
+                                   x_R = 1 - distance / width, min and max optionally clipping it; target "waves" (the
                                    waves section) | "still" (u = 0: an absorbing zone) | "outgoing"
                                    (normal outflow only, in front of an open boundary); weighting
                                    "exponential" (3.102) | "spiky" (3.103) | "bell" ["exponential"];
@@ -291,7 +293,7 @@ CASE_DEFAULTS = {
               "return_current": False, "ramp": 0.0},
     "momentum_source": {"centre": REQUIRED, "width": REQUIRED, "ramp": None},
     "tank": {"min": REQUIRED, "max": REQUIRED},
-    "relaxation_zone": {"min": REQUIRED, "max": REQUIRED, "outer": REQUIRED, "target": REQUIRED,
+    "relaxation_zone": {"min": None, "max": None, "outer": None, "patch": None, "width": None, "target": REQUIRED,
                         "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
 }
 
@@ -638,7 +640,8 @@ class _Validator:
         case["probe_names"] = names
         case["probe_patches"] = owners  # the patch a probe is fixed to (it moves with its body), or None
         case["waves"] = self.waves(raw["waves"]) if "waves" in raw else None
-        case["relaxation_zones"] = self.relaxation_zones(raw.get("relaxation_zones", {}), case["waves"])
+        case["relaxation_zones"] = self.relaxation_zones(raw.get("relaxation_zones", {}), case["waves"],
+                                                         case["patches"])
         case["momentum_sources"] = self.momentum_sources(raw.get("momentum_sources", {}), case["waves"])
         for pname, patch in case["patches"].items():
             if patch.get("type") == "inlet" and case["waves"] is None:
@@ -695,7 +698,7 @@ class _Validator:
             return None
         return [float(c) for c in v]
 
-    def relaxation_zones(self, raw, waves):
+    def relaxation_zones(self, raw, waves, patches):
         if not isinstance(raw, dict):
             self.error("relaxation_zones", f"expected an object {{\"name\": {{...}}, ...}}, got {_show(raw)}")
             return {}
@@ -703,15 +706,36 @@ class _Validator:
         out = {}
         for name, z in raw.items():
             path = f"relaxation_zones.{name}"
-            zone, _ = self.section(path, z, {
+            zone, given = self.section(path, z, {
                 "min": self.vector, "max": self.vector,
                 "outer": lambda p, x: self.choice(p, x, faces),
+                "patch": self.string,
+                "width": lambda p, x: self.number(p, x, gt=0, unit="m"),
                 "target": lambda p, x: self.choice(p, x, ("waves", "still", "outgoing")),
                 "weighting": lambda p, x: self.choice(p, x, ("exponential", "spiky", "bell")),
                 "beta": lambda p, x: self.number(p, x, gt=0),
                 "rate": lambda p, x: None if x is None else self.number(p, x, ge=0, unit="1/s"),
                 "velocity": self.boolean, "source": self.boolean,
             }, defaults_key="relaxation_zone")
+            if "patch" in given:  # a band along a patch; min and max optionally clip it
+                if "outer" in given:
+                    self.error(f"{path}.outer", "a zone along a patch has the patch as its outer face; remove outer")
+                if "width" not in given:
+                    self.error(f"{path}.width", "required with patch: the zone's extent from the patch, m")
+                if ("min" in given) != ("max" in given):
+                    self.error(f"{path}.{'max' if 'min' in given else 'min'}",
+                               "a band's clip box needs both min and max")
+                if zone.get("patch") is not None and zone["patch"] not in patches:
+                    self.error(f"{path}.patch", f"no patch named {zone['patch']!r}")
+                elif zone.get("patch") is not None and patches[zone["patch"]].get("type") == "free_surface":
+                    self.error(f"{path}.patch", "a zone lies along a solid, open or inlet patch, not a free surface")
+            else:
+                for key in ("min", "max", "outer"):
+                    if key not in given:
+                        self.error(f"{path}.{key}", "required field is missing (or give patch and width: a zone "
+                                                    "along a patch)")
+                if "width" in given:
+                    self.error(f"{path}.width", "only a zone along a patch has a width; add patch or remove width")
             if zone.get("min") is not None and zone.get("max") is not None and not all(
                     a < b for a, b in zip(zone["min"], zone["max"])):
                 self.error(f"{path}.max", "must exceed min along every axis")

@@ -271,6 +271,7 @@ class Simulation:
         g = float(np.linalg.norm(c["gravity"])) or waves.STANDARD_GRAVITY
         #: the case's far field (a greenwater.waves wave), None without a waves section
         self.far_field = waves.from_case(c["waves"], gravity=g) if c["waves"] else None
+        self._solid_index = solid_index
         self.relaxation_zones = {}
         for zname, z in c["relaxation_zones"].items():
             target = self.far_field if z["target"] == "waves" else z["target"]
@@ -278,13 +279,13 @@ class Simulation:
             try:
                 self.add_relaxation_zone(zname, z["min"], z["max"], z["outer"], target, weighting=z["weighting"],
                                          beta=z["beta"], rate=z["rate"], velocity=z["velocity"], source=z["source"],
-                                         still_water_level=w.get("still_water_level"), origin=w.get("origin"))
+                                         still_water_level=w.get("still_water_level"), origin=w.get("origin"),
+                                         patch=z["patch"], width=z["width"])
             except ValueError as e:
                 raise CaseError([f"relaxation_zones.{zname}: {e}"]) from None
         #: the inlets by patch name (§3.9.2): the far field they impose
         self.inlets = {}
         self._inlet_index = {}
-        self._solid_index = solid_index
         for pname, spec in c["patches"].items():
             if spec["type"] == "inlet":
                 w = c["waves"]
@@ -335,13 +336,17 @@ class Simulation:
         self.finished = False
         self._sample()
 
-    def add_relaxation_zone(self, name: str, min, max, outer: str, target="still", weighting: str = "exponential",
-                            beta: float = 3.5, rate: float | None = None, velocity: bool = True, source: bool = False,
-                            still_water_level: float | None = None, origin=None) -> None:
-        """A relaxation zone (thesis §3.9.4): in the box min-max the fluid velocity after each momentum
-        step becomes alpha u + (1 - alpha) u_target (3.101), alpha from 1 at the inner face to 0 at
-        the ``outer`` one ("-x", "+x", "-y", "+y", "-z", "+z") by ``weighting`` "exponential" (3.102),
-        "spiky" (3.103) or "bell".
+    def add_relaxation_zone(self, name: str, min=None, max=None, outer: str | None = None, target="still",
+                            weighting: str = "exponential", beta: float = 3.5, rate: float | None = None,
+                            velocity: bool = True, source: bool = False, still_water_level: float | None = None,
+                            origin=None, patch: str | None = None, width: float | None = None) -> None:
+        """A relaxation zone (thesis §3.9.4): in the zone the fluid velocity after each momentum step
+        becomes alpha u + (1 - alpha) u_target (3.101), alpha from 1 at the inner face to 0 at the
+        outer one by ``weighting`` "exponential" (3.102), "spiky" (3.103) or "bell".
+
+        The zone is either the box min-max whose outer face is ``outer`` ("-x", "+x", "-y", "+y",
+        "-z", "+z"), or the band within ``width`` (m) of the solid, open or inlet ``patch`` (its
+        outer face the patch itself, x_R = 1 - distance / width; min and max, if given, clip it).
 
         ``target``: "still" (u = 0, an absorbing zone), "outgoing" (only the outflow normal to the
         outer face, in front of an open boundary) or a greenwater.waves wave, evaluated at the case
@@ -351,10 +356,24 @@ class Simulation:
         ``source``: also blend the pressure equation's source with 0."""
         from greenwater.case import OUTER_FACES
         d = self.dimensions
-        if outer not in OUTER_FACES or OUTER_FACES[outer][0] >= d:
-            raise ValueError(f"outer must be one of {', '.join(f for f in OUTER_FACES if OUTER_FACES[f][0] < d)}, "
-                             f"got {outer!r}")
-        axis, side = OUTER_FACES[outer]
+        if patch is None:
+            if outer not in OUTER_FACES or OUTER_FACES[outer][0] >= d:
+                raise ValueError(f"outer must be one of {', '.join(f for f in OUTER_FACES if OUTER_FACES[f][0] < d)}, "
+                                 f"got {outer!r}")
+            if min is None or max is None:
+                raise ValueError("a box zone needs min and max (or give patch and width for a band along a patch)")
+            axis, side = OUTER_FACES[outer]
+            index, band = -1, 0.0
+        else:
+            if outer is not None:
+                raise ValueError("outer is the patch itself in a band zone; remove outer or patch")
+            if patch not in self._solid_index:
+                known = ", ".join(n for n in self._solid_index) or "none"
+                raise ValueError(f"patch {patch!r} is not a solid, open or inlet patch of the case (these are: {known})")
+            if width is None or not (float(width) > 0) or not math.isfinite(float(width)):
+                raise ValueError(f"width must be a distance > 0 (m) from the patch, got {width!r}")
+            axis, side = 0, 1
+            index, band = int(self._solid_index[patch]), float(width)
         field, kind, shift = None, "far_field", [0.0] * d
         if isinstance(target, waves.WaveField):
             field, shift = target._field, self._field_origin(still_water_level, origin)
@@ -362,14 +381,18 @@ class Simulation:
             kind = "outgoing"
         elif target != "still":
             raise ValueError(f"target must be \"still\", \"outgoing\" or a greenwater.waves wave, got {target!r}")
-        lo, hi = (np.asarray(v, float).reshape(-1) for v in (min, max))
+        lo = np.full(d, -np.inf) if min is None else np.asarray(min, float).reshape(-1)
+        hi = np.full(d, np.inf) if max is None else np.asarray(max, float).reshape(-1)
         if lo.shape != (d,) or hi.shape != (d,):
             raise ValueError(f"min and max must have {d} coordinates")
         self._solver.add_relaxation_zone(name, lo.tolist(), hi.tolist(), axis, side, weighting, float(beta), kind,
-                                         field, shift, bool(velocity), bool(source), float(rate or 0.0))
-        self.relaxation_zones[name] = {"min": lo.tolist(), "max": hi.tolist(), "outer": outer,
-                                       "target": target if isinstance(target, str) else "waves",
-                                       "weighting": weighting, "beta": float(beta), "rate": rate}
+                                         field, shift, bool(velocity), bool(source), float(rate or 0.0), index, band)
+        zone = {"min": None if min is None else lo.tolist(), "max": None if max is None else hi.tolist(),
+                "outer": outer, "target": target if isinstance(target, str) else "waves",
+                "weighting": weighting, "beta": float(beta), "rate": rate}
+        if patch is not None:
+            zone.update(patch=patch, width=band)
+        self.relaxation_zones[name] = zone
 
     def _field_origin(self, still_water_level, origin) -> list:
         """The case point a far field's origin sits at: (origin's horizontal coordinates [0], the

@@ -1,12 +1,14 @@
 // Relaxation zones (thesis §3.9.4, relaxation_zone.hpp): after the momentum step the velocity of
 // every fluid point in a zone is blended with the zone's target at t + dt by (3.101); zones in
 // front of open boundaries may also blend the pressure equation's source with 0. The targets are
-// host functions (a wave field), so this phase runs on the host.
+// host functions (a wave field) and a band zone asks the patch's BVH for the distance, so this
+// phase runs on the host.
 #include "greenwater/solver/fluid_solver.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
+#include "greenwater/geometry.hpp"
 #include "greenwater/parallel.hpp"
 #include "greenwater/waves/wave_field.hpp"
 #include "../instantiation_backend.hpp"
@@ -22,20 +24,45 @@ Index FluidSolver<Dim, Real, B>::add_relaxation_zone(RelaxationZone<Dim> zone) {
   if (zone.outer_side != 1 && zone.outer_side != -1) throw std::invalid_argument(what + "outer side must be +1 or -1");
   if (!(zone.beta > 0)) throw std::invalid_argument(what + "beta must be > 0");
   if (!(zone.rate >= 0) || !std::isfinite(zone.rate)) throw std::invalid_argument(what + "rate must be >= 0 (1/s)");
+  if (zone.patch >= 0) {
+    if (zone.patch >= static_cast<Index>(patches_.size())) throw std::invalid_argument(what + "patch index out of range");
+    if (!(zone.width > 0) || !std::isfinite(zone.width)) throw std::invalid_argument(what + "width must be > 0 (m)");
+  }
   relaxation_zones_.push_back(std::move(zone));
   return static_cast<Index>(relaxation_zones_.size()) - 1;
 }
+
+namespace {
+
+/// x_R of point x in zone z (negative outside it) and the normal of its outer face into the fluid
+/// there: a box's outer face, or for a band the direction from the patch's closest point to x.
+template <int Dim, class Real>
+double zone_coordinate(const RelaxationZone<Dim>& z, const std::vector<Patch<Dim, Real>>& patches,
+                       const Vec<Dim, Real>& x, Vec<Dim, Real>* n) {
+  if (z.patch < 0) {
+    *n = Vec<Dim, Real>::Zero();
+    (*n)[z.axis] = Real(-z.outer_side);
+    return relaxation_coordinate(z, x);
+  }
+  if (!in_relaxation_box(z, x)) return -1.0;
+  const ClosestPoint<Dim, Real> c = closest_point(patches[static_cast<std::size_t>(z.patch)], x, Real(z.width));
+  if (!c.found() || double(c.distance) > z.width) return -1.0;
+  // on the patch itself the direction is undefined: take the side the outward normal does not face
+  *n = c.distance > Real(0) ? Vec<Dim, Real>((x - c.point) / c.distance) : Vec<Dim, Real>(-c.normal);
+  return 1.0 - double(c.distance) / z.width;
+}
+
+}  // namespace
 
 template <int Dim, class Real, class B>
 void FluidSolver<Dim, Real, B>::relax_velocity(Real dt) {
   const double t = time_ + double(dt);
   for (const RelaxationZone<Dim>& z : relaxation_zones_) {
     if (!z.velocity) continue;
-    VecT n = VecT::Zero();  // the outer face's normal into the fluid
-    n[z.axis] = Real(-z.outer_side);
     parallel_for_dynamic(backend::OpenMP{}, n_fluid_, [&](Index i) {
       const VecT x = cloud_.position[i];
-      const double xr = relaxation_coordinate(z, x);
+      VecT n;  // the outer face's normal into the fluid
+      const double xr = zone_coordinate(z, patches_, x, &n);
       if (xr < 0) return;
       const double a = relaxation_weight(z.weighting, z.beta, xr);
       const Real alpha = Real(z.rate > 0 ? std::exp(-z.rate * (1.0 - a) * double(dt)) : a);
@@ -59,8 +86,9 @@ template <int Dim, class Real, class B>
 void FluidSolver<Dim, Real, B>::relax_sources() {
   for (const RelaxationZone<Dim>& z : relaxation_zones_) {
     if (!z.source) continue;
-    parallel_for(backend::OpenMP{}, n_fluid_, [&](Index i) {
-      const double xr = relaxation_coordinate(z, cloud_.position[i]);
+    parallel_for_dynamic(backend::OpenMP{}, n_fluid_, [&](Index i) {
+      VecT n;
+      const double xr = zone_coordinate(z, patches_, cloud_.position[i], &n);
       if (xr >= 0) state_.values[i] *= Real(relaxation_weight(z.weighting, z.beta, xr));  // b_target = 0
     });
   }

@@ -1,7 +1,7 @@
-// Relaxation zones (thesis §3.9.4): boxes in which the computed flow is blended with a target,
-// f = alpha_R f_computed + (1 - alpha_R) f_target (3.101), alpha_R falling from 1 at the zone's inner
-// face to 0 at its outer face (x_R = 1 at the physical boundary) by the exponential (3.102), the
-// spiky (3.103) or a bell-shaped weighting.
+// Relaxation zones (thesis §3.9.4): boxes, or bands along a patch, in which the computed flow is
+// blended with a target, f = alpha_R f_computed + (1 - alpha_R) f_target (3.101), alpha_R falling
+// from 1 at the zone's inner face to 0 at its outer face (x_R = 1 at the physical boundary) by the
+// exponential (3.102), the spiky (3.103) or a bell-shaped weighting.
 #pragma once
 
 #include <algorithm>
@@ -32,9 +32,16 @@ enum class RelaxationTarget : int {
 template <int Dim>
 struct RelaxationZone {
   std::string name;
-  Vec<Dim, double> lo, hi;  // the box
+  Vec<Dim, double> lo, hi;  // the box (a band's clip box: the band outside it is not in the zone)
   int axis = 0;             // the zone's length runs along this axis ...
   int outer_side = 1;       // ... to its outer face at hi[axis] (+1) or lo[axis] (-1)
+  // A band along a patch instead ("the volume that stretches from the boundary surface in the
+  // normal direction", §3.9.2): patch >= 0 (an index into the solver's patches) makes the zone the
+  // points within `width` of that patch, x_R = 1 - d / width with d the distance to it (x_R = 1 on
+  // the patch); the outgoing target's normal n points from the closest point of the patch to the
+  // point. axis and outer_side are then unused.
+  Index patch = -1;
+  double width = 0;
   RelaxationWeighting weighting = RelaxationWeighting::exponential;
   double beta = 3.5;
   // 0: (3.101) once per step with alpha_R(x_R). > 0 (1/s): a sponge, the blend per step
@@ -64,11 +71,18 @@ inline double relaxation_weight(RelaxationWeighting w, double beta, double x) {
   return 1.0;
 }
 
-/// x_R of a point, or a negative value outside the zone.
+/// Whether x lies in the zone's box (closed).
+template <int Dim, class V>
+bool in_relaxation_box(const RelaxationZone<Dim>& z, const V& x) {
+  for (int a = 0; a < Dim; ++a)
+    if (double(x[a]) < z.lo[a] || double(x[a]) > z.hi[a]) return false;
+  return true;
+}
+
+/// x_R of a point in a box zone, or a negative value outside the zone.
 template <int Dim, class V>
 double relaxation_coordinate(const RelaxationZone<Dim>& z, const V& x) {
-  for (int a = 0; a < Dim; ++a)
-    if (double(x[a]) < z.lo[a] || double(x[a]) > z.hi[a]) return -1.0;
+  if (!in_relaxation_box(z, x)) return -1.0;
   const double len = z.hi[z.axis] - z.lo[z.axis];
   const double s = z.outer_side > 0 ? double(x[z.axis]) - z.lo[z.axis] : z.hi[z.axis] - double(x[z.axis]);
   return len > 0 ? s / len : 1.0;

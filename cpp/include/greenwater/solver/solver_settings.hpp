@@ -23,10 +23,11 @@ enum class VelocityScheme : int { bdf1 = 1, bdf2 = 2, bdfa = 3 };
 enum class PbdVelocity { keep = 0, take_back = 1, projection = 2 };
 
 /// Preconditioner of the pressure solve (§4.2.4).
-/// automatic: amg for systems with a Dirichlet point of at least 3k rows in 2D and 50k in 3D,
+/// automatic: amg for systems with a Dirichlet point of at least 1k rows in 2D and 50k in 3D,
 /// jacobi otherwise (measured, docs/decisions/010-amg-preconditioner.md: 2D x1.68 at 20k and
 /// x2.48 at 80k points; 3D x0.94 at 14k, x1.1 at 64k, x1.7 at 216k; and with c_S = 20 sqrt(g H),
-/// 2D x1.23 at 5k, docs/decisions/025-sound-speed-mach-0.1.md);
+/// 2D x1.23 at 5k, docs/decisions/025-sound-speed-mach-0.1.md; 2D from 1k rows,
+/// docs/decisions/036-cached-pair-weights-and-a-cheaper-amg-set-up.md);
 /// jacobi: the diagonal (appendix D, the thesis's); amg: one aggregation-AMG V-cycle
 /// (krylov/amg.hpp), rebuilt every step; none.
 enum class Preconditioner { automatic = 0, jacobi, amg, none };
