@@ -50,7 +50,12 @@ def main() -> None:
         case.pop("output", None)
         sim = gw.Simulation(case, base_dir=str(CASE), name="wave_tank_cost")
         t0 = time.perf_counter()
-        sim.run(until=a.until, progress=False)
+        # in chunks of a tenth of the window, each reported: a run too long to finish still
+        # leaves its cost so far
+        for k in range(1, 11):
+            sim.run(until=a.until * k / 10, progress=False)
+            print(f"  {1000 * dx:g} mm: t = {sim.time:.3f} s, {sim.steps} steps, {time.perf_counter() - t0:.0f} s",
+                  flush=True)
         wall = time.perf_counter() - t0
         ps = float(np.sum(sim.log["fluid_points"])) / wall
         phases = sim.phase_times()
