@@ -75,7 +75,7 @@ PYTHON_ONLY = {("name",), ("description",), ("dimensions",), ("precision",), ("d
 
 def case_fields():
     for section, fields in CASE_DEFAULTS.items():
-        if section in ("patch", "waves", "relaxation_zone", "momentum_source"):  # physics, not solver settings
+        if section in ("patch", "tank", "waves", "relaxation_zone", "momentum_source"):  # physics, not solver settings
             continue
         for name in fields:
             yield tuple(section.split(".")) + (name,) if section else (name,)
