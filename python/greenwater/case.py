@@ -871,10 +871,6 @@ class _Validator:
         tank, given = self.section("tank", raw, {"min": self.vector, "max": self.vector})
         if not given or tank["min"] is None or tank["max"] is None:
             return
-        if not all(a < b for a, b in zip(tank["min"], tank["max"])):
-            self.error("tank.max", f"must be greater than min in every coordinate (min = {tank['min']}, "
-                                   f"max = {tank['max']})")
-            return
         name = next((n for n in ("tank", "open_tank") if n not in patches), None)
         if name is None:
             self.error("tank", "patches named 'tank' and 'open_tank' exist; rename one (the tank's open box "

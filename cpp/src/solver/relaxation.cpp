@@ -46,7 +46,7 @@ double zone_coordinate(const RelaxationZone<Dim>& z, const std::vector<Patch<Dim
   }
   if (!in_relaxation_box(z, x)) return -1.0;
   const ClosestPoint<Dim, Real> c = closest_point(patches[static_cast<std::size_t>(z.patch)], x, Real(z.width));
-  if (!c.found() || double(c.distance) > z.width) return -1.0;
+  if (!c.found()) return -1.0;  // nothing within width (a rounding past it gives x_R < 0: outside too)
   // on the patch itself the direction is undefined: take the side the outward normal does not face
   *n = c.distance > Real(0) ? Vec<Dim, Real>((x - c.point) / c.distance) : Vec<Dim, Real>(-c.normal);
   return 1.0 - double(c.distance) / z.width;
