@@ -280,7 +280,7 @@ void bind(py::module_& m, const std::string& suffix) {
           [](S& s, const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi, int axis,
              int outer_side, const std::string& weighting, double beta, const std::string& target,
              const py::object& field, const std::vector<double>& origin, bool velocity, bool source, double rate,
-             Index patch, double width) {
+             Index patch, double width, bool elevation) {
             RelaxationZone<Dim> z;
             z.patch = patch;
             z.width = width;
@@ -306,16 +306,28 @@ void bind(py::module_& m, const std::string& suffix) {
             if (!field.is_none()) z.field = field.cast<std::shared_ptr<waves::WaveField>>();
             z.velocity = velocity;
             z.source = source;
+            z.elevation = elevation;
             z.rate = rate;
             return s.add_relaxation_zone(std::move(z));
           },
           py::arg("name"), py::arg("min"), py::arg("max"), py::arg("axis"), py::arg("outer_side"), py::arg("weighting"),
           py::arg("beta"), py::arg("target"), py::arg("field"), py::arg("origin"), py::arg("velocity"), py::arg("source"), py::arg("rate") = 0.0,
-          py::arg("patch") = -1, py::arg("width") = 0.0,
+          py::arg("patch") = -1, py::arg("width") = 0.0, py::arg("elevation") = false,
           "A relaxation zone (relaxation_zone.hpp, (3.101)): the box min-max whose outer face is at max[axis] "
           "(outer_side +1) or min[axis] (-1), or (patch >= 0, a solid patch's index) the band within width of that "
           "patch inside the box; target far_field (field: a _core.waves.WaveField, None: still water, evaluated at "
-          "x - origin) or outgoing")
+          "x - origin) or outgoing; elevation: also relax the free-surface elevation by adding and removing "
+          "surface points")
+      .def(
+          "relaxation_ledger",
+          [](const S& s, Index k) {
+            const auto& z = s.relaxation_zones().at(static_cast<std::size_t>(k));
+            py::dict d;
+            d["created"] = z.created;
+            d["removed"] = z.removed;
+            return d;
+          },
+          py::arg("zone"), "The points a zone's elevation relaxation made and removed so far")
       .def(
           "set_gravity",
           [](S& s, const py::array& g) { s.set_gravity(points_of<Dim, Real>(g.attr("reshape")(1, Dim), "gravity")[0]); },

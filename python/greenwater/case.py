@@ -169,7 +169,11 @@ relaxation_zones.NAME              a zone in which the fluid velocity is blended
                                    exp(-rate (1 - alpha) dt) each step, its damping independent of the
                                    step (absorbing zones: docs/decisions/024-absorbing-zones.md) [None:
                                    (3.101) once per step]; velocity [true]; source: also blend the
-                                   pressure equation's source with 0 [false]
+                                   pressure equation's source with 0 [false]; elevation: also relax
+                                   the free-surface elevation, by points added on top of a column
+                                   and taken from it (Simulation.add_relaxation_zone) [false];
+                                   still_water_level: the level a "still" target's elevation relaxes
+                                   to [the waves section's]
 momentum_sources.NAME              Choi & Yoon's internal wavemaker (appendix I): a horizontal momentum
                                    source over the water column across the line through ``centre``
                                    (a d-point) normal to the waves' direction, of ``width`` m (beta =
@@ -294,7 +298,8 @@ CASE_DEFAULTS = {
     "momentum_source": {"centre": REQUIRED, "width": REQUIRED, "ramp": None},
     "tank": {"min": REQUIRED, "max": REQUIRED},
     "relaxation_zone": {"min": None, "max": None, "outer": None, "patch": None, "width": None, "target": REQUIRED,
-                        "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False},
+                        "weighting": "exponential", "beta": 3.5, "rate": None, "velocity": True, "source": False,
+                        "elevation": False, "still_water_level": None},
 }
 
 #: Largest magnitude of a vector component (a coordinate in m, a velocity, gravity): beyond it the
@@ -715,8 +720,19 @@ class _Validator:
                 "weighting": lambda p, x: self.choice(p, x, ("exponential", "spiky", "bell")),
                 "beta": lambda p, x: self.number(p, x, gt=0),
                 "rate": lambda p, x: None if x is None else self.number(p, x, ge=0, unit="1/s"),
-                "velocity": self.boolean, "source": self.boolean,
+                "velocity": self.boolean, "source": self.boolean, "elevation": self.boolean,
+                "still_water_level": self.number,
             }, defaults_key="relaxation_zone")
+            if zone.get("elevation") and zone.get("target") == "outgoing":
+                self.error(f"{path}.elevation", "an \"outgoing\" zone has no elevation to relax to; use target "
+                                                "\"waves\" or \"still\", or remove elevation")
+            if zone.get("elevation") and zone.get("target") == "still" and zone.get("still_water_level") is None \
+                    and (waves or {}).get("still_water_level") is None:
+                self.error(f"{path}.still_water_level", "elevation with target \"still\" needs the level to relax "
+                                                        "to (the case's vertical coordinate of the still water)")
+            if "still_water_level" in given and zone.get("target") != "still":
+                self.error(f"{path}.still_water_level", "only a \"still\" target takes a level (a wave's is the "
+                                                        "waves section's); remove it")
             if "patch" in given:  # a band along a patch; min and max optionally clip it
                 if "outer" in given:
                     self.error(f"{path}.outer", "a zone along a patch has the patch as its outer face; remove outer")

@@ -273,14 +273,16 @@ class Simulation:
         self.far_field = waves.from_case(c["waves"], gravity=g) if c["waves"] else None
         self._solid_index = solid_index
         self.relaxation_zones = {}
+        self._zone_index = {}
         for zname, z in c["relaxation_zones"].items():
             target = self.far_field if z["target"] == "waves" else z["target"]
             w = c["waves"] or {}
+            level = z["still_water_level"] if z["still_water_level"] is not None else w.get("still_water_level")
             try:
                 self.add_relaxation_zone(zname, z["min"], z["max"], z["outer"], target, weighting=z["weighting"],
                                          beta=z["beta"], rate=z["rate"], velocity=z["velocity"], source=z["source"],
-                                         still_water_level=w.get("still_water_level"), origin=w.get("origin"),
-                                         patch=z["patch"], width=z["width"])
+                                         still_water_level=level, origin=w.get("origin"),
+                                         patch=z["patch"], width=z["width"], elevation=z["elevation"])
             except ValueError as e:
                 raise CaseError([f"relaxation_zones.{zname}: {e}"]) from None
         #: the inlets by patch name (§3.9.2): the far field they impose
@@ -339,7 +341,8 @@ class Simulation:
     def add_relaxation_zone(self, name: str, min=None, max=None, outer: str | None = None, target="still",
                             weighting: str = "exponential", beta: float = 3.5, rate: float | None = None,
                             velocity: bool = True, source: bool = False, still_water_level: float | None = None,
-                            origin=None, patch: str | None = None, width: float | None = None) -> None:
+                            origin=None, patch: str | None = None, width: float | None = None,
+                            elevation: bool = False) -> None:
         """A relaxation zone (thesis §3.9.4): in the zone the fluid velocity after each momentum step
         becomes alpha u + (1 - alpha) u_target (3.101), alpha from 1 at the inner face to 0 at the
         outer one by ``weighting`` "exponential" (3.102), "spiky" (3.103) or "bell".
@@ -353,7 +356,13 @@ class Simulation:
         point minus (origin, still_water_level) — origin the horizontal coordinates of the wave's
         phase origin [0]. ``rate`` (1/s): a sponge instead, blending by exp(-rate (1 - alpha) dt) each
         step, so that its damping does not depend on the step [None: (3.101) once per step].
-        ``source``: also blend the pressure equation's source with 0."""
+        ``source``: also blend the pressure equation's source with 0. ``elevation``: also relax the
+        free-surface elevation by (3.101), column by column (width Delta), by mass: a point is added
+        on top of a column whose blend asks for more than Delta/2 more, its top point removed for
+        Delta/2 less (a Lagrangian surface moves only with its points; stretching a column in place
+        would be a density error the volume conservation takes back). The target elevation is the
+        wave's, or for "still" 0 at ``still_water_level`` (required then); not with "outgoing".
+        ``relaxation_ledger(name)`` counts the points made and removed."""
         from greenwater.case import OUTER_FACES
         d = self.dimensions
         if patch is None:
@@ -379,20 +388,37 @@ class Simulation:
             field, shift = target._field, self._field_origin(still_water_level, origin)
         elif target == "outgoing":
             kind = "outgoing"
+            if elevation:
+                raise ValueError("elevation needs a wave or still water as target, not \"outgoing\" (an outgoing "
+                                 "zone has no elevation to relax to); remove elevation or change the target")
         elif target != "still":
             raise ValueError(f"target must be \"still\", \"outgoing\" or a greenwater.waves wave, got {target!r}")
+        elif elevation:
+            if still_water_level is None:
+                raise ValueError("elevation with a still target needs still_water_level (the case's vertical "
+                                 "coordinate the surface relaxes to)")
+            shift = self._field_origin(still_water_level, origin)
         lo = np.full(d, -np.inf) if min is None else np.asarray(min, float).reshape(-1)
         hi = np.full(d, np.inf) if max is None else np.asarray(max, float).reshape(-1)
         if lo.shape != (d,) or hi.shape != (d,):
             raise ValueError(f"min and max must have {d} coordinates")
-        self._solver.add_relaxation_zone(name, lo.tolist(), hi.tolist(), axis, side, weighting, float(beta), kind,
-                                         field, shift, bool(velocity), bool(source), float(rate or 0.0), index, band)
+        k = self._solver.add_relaxation_zone(name, lo.tolist(), hi.tolist(), axis, side, weighting, float(beta), kind,
+                                             field, shift, bool(velocity), bool(source), float(rate or 0.0), index, band,
+                                             bool(elevation))
+        self._zone_index[name] = int(k)
         zone = {"min": None if min is None else lo.tolist(), "max": None if max is None else hi.tolist(),
                 "outer": outer, "target": target if isinstance(target, str) else "waves",
-                "weighting": weighting, "beta": float(beta), "rate": rate}
+                "weighting": weighting, "beta": float(beta), "rate": rate, "elevation": bool(elevation)}
         if patch is not None:
             zone.update(patch=patch, width=band)
         self.relaxation_zones[name] = zone
+
+    def relaxation_ledger(self, name: str) -> dict:
+        """The points zone ``name``'s elevation relaxation has made (``created``) and removed so far."""
+        if name not in self._zone_index:
+            raise ValueError(f"no relaxation zone named {name!r} (zones: {sorted(self._zone_index) or 'none'})")
+        L = self._solver.relaxation_ledger(self._zone_index[name])
+        return {"created": int(L["created"]), "removed": int(L["removed"])}
 
     def _field_origin(self, still_water_level, origin) -> list:
         """The case point a far field's origin sits at: (origin's horizontal coordinates [0], the

@@ -29,13 +29,14 @@ CASE_2D = {
     "output": {"interval": 0.05, "checkpoint_interval": 0.1},
 }
 
-# relaxation zones: one towards an Airy wave, one a sponge towards still water (their targets are
-# functions of time: the restart rebuilds them from the case at the checkpoint's time)
+# relaxation zones: one towards an Airy wave, its elevation too (the points it makes and takes are
+# in the state), one a sponge towards still water (their targets are functions of time: the
+# restart rebuilds them from the case at the checkpoint's time)
 CASE_2D_WAVES = {
     **copy.deepcopy(CASE_2D), "end_time": 0.6,
     "waves": {"theory": "airy", "height": 0.05, "period": 0.8, "depth": 0.4, "still_water_level": 0.4},
     "relaxation_zones": {
-        "generation": {"min": [0.0, -0.1], "max": [0.3, 0.6], "outer": "-x", "target": "waves"},
+        "generation": {"min": [0.0, -0.1], "max": [0.3, 0.6], "outer": "-x", "target": "waves", "elevation": True},
         "absorber": {"min": [0.5, -0.1], "max": [0.8, 0.6], "outer": "+x", "target": "still", "rate": 8.0},
     },
 }

@@ -75,4 +75,4 @@ def test_the_python_api_names_a_bands_bad_fields():
     sim.add_relaxation_zone("z", patch="right", width=0.3, target="outgoing")
     assert sim.relaxation_zones["z"] == {"min": None, "max": None, "outer": None, "target": "outgoing",
                                          "weighting": "exponential", "beta": 3.5, "rate": None,
-                                         "patch": "right", "width": 0.3}
+                                         "elevation": False, "patch": "right", "width": 0.3}

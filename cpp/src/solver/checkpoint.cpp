@@ -3,7 +3,7 @@
 // patches and walls are not stored: the restart builds the solver from the same case, and
 // load_state refuses bytes of another dimension, precision or format.
 //
-// Format: the magic "GWSTATE1", Dim and sizeof(Real) as int32, then named records, each the
+// Format: the magic "GWSTATE2", Dim and sizeof(Real) as int32, then named records, each the
 // name's length and characters, the element size and count (uint64) and the raw elements.
 #include <cstdint>
 #include <cstring>
@@ -20,7 +20,7 @@ namespace gw {
 
 namespace {
 
-constexpr char magic[8] = {'G', 'W', 'S', 'T', 'A', 'T', 'E', '1'};
+constexpr char magic[8] = {'G', 'W', 'S', 'T', 'A', 'T', 'E', '2'};
 
 class StateWriter {
  public:
@@ -169,6 +169,19 @@ void FluidSolver<Dim, Real, B>::state_records(Archive& a) {
       in.flux = lanes[k++];
       in.next_lane = static_cast<std::size_t>(lanes[k++]);
       for (double& b : in.behind) b = lanes[k++];
+    }
+  }
+  // per relaxation zone: the points its elevation relaxation made and removed so far
+  std::vector<double> zones;
+  for (const auto& z : relaxation_zones_) zones.insert(zones.end(), {double(z.created), double(z.removed)});
+  a.vector("relaxation_ledger", zones);
+  if constexpr (std::is_same_v<Archive, StateReader>) {
+    if (zones.size() != 2 * relaxation_zones_.size())
+      throw StateReader::error("the state has " + std::to_string(zones.size() / 2) + " relaxation zones; this solver " +
+                               std::to_string(relaxation_zones_.size()));
+    for (std::size_t k = 0; k < relaxation_zones_.size(); ++k) {
+      relaxation_zones_[k].created = static_cast<Index>(zones[2 * k]);
+      relaxation_zones_[k].removed = static_cast<Index>(zones[2 * k + 1]);
     }
   }
   a.scalar("phase_times", phase_times_);

@@ -209,6 +209,12 @@ StepReport FluidSolver<Dim, Real, B>::step(double max_dt) {
     rep.created = static_cast<int>(create_inflow_points(dt));  // §3.9.2: the points that entered
     timer.lap(Phase::inflow);
   }
+  if (std::any_of(relaxation_zones_.begin(), relaxation_zones_.end(), [](const auto& z) { return z.elevation; })) {
+    Index taken = 0;
+    rep.created += static_cast<int>(relax_elevation(dt, taken));  // §3.9.4 on the elevation, by mass
+    rep.removed += static_cast<int>(taken);
+    timer.lap(Phase::inflow);
+  }
   finish_step(dt, rep);
   return rep;
 }

@@ -69,8 +69,8 @@ struct StepReport {
   double residual = 0;
   std::string solver_status;
   bool singular = false;  // no Dirichlet point anywhere: the all-Neumann problem of §5.2
-  int removed = 0;        // points removed this step (left the domain or non-finite)
-  int created = 0;        // fluid points the inlets made this step
+  int removed = 0;        // points removed this step (left the domain, non-finite, or taken by the elevation relaxation)
+  int created = 0;        // fluid points the inlets and the elevation relaxation made this step
   double volume = 0;      // fluid volume (see FluidSolver::fluid_volume)
   double kinetic_energy = 0;
   double max_speed = 0;
@@ -226,6 +226,7 @@ class FluidSolver {
   void relax_velocity(Real dt);                         // relaxation.cpp: (3.101) on u_{n+1}
   void apply_momentum_sources(Real dt);                 // momentum_source.cpp: appendix I's source on u_{n+1}
   void relax_sources();                                 // relaxation.cpp: (3.101) on the pressure source, b_target = 0
+  Index relax_elevation(Real dt, Index& removed);       // relaxation.cpp: (3.101) on the elevation, by points made and removed
   void advect(Real dt);                                 // advection.cpp, step 13
   void conserve_volume(Real dt);                        // volume_conservation.cpp, step 14
   void enforce_walls(const std::vector<VecT>& displacement_reference);  // boundary_points.cpp

@@ -53,6 +53,14 @@ struct RelaxationZone {
   Vec<Dim, double> field_origin = Vec<Dim, double>::Zero();  // the case point that is the field's origin (still-water level)
   bool velocity = true;     // relax the fluid velocity after the momentum step
   bool source = false;      // relax the pressure equation's interior source towards 0 (open boundaries)
+  // Relax the free-surface elevation too, by mass (a Lagrangian cloud's surface moves only with
+  // its points, and a column stretched in place is a density error the volume conservation
+  // takes back): per column of width Delta, eta <- alpha eta + (1 - alpha) eta_target (3.101)
+  // asks for a change D; a point is added on top of the column where D > Delta/2 and its top
+  // point removed where D < -Delta/2 (relaxation.cpp). eta_target: the far field's elevation, or
+  // 0 (still water) at field_origin's vertical coordinate.
+  bool elevation = false;
+  Index created = 0, removed = 0;  // the points the elevation relaxation made and removed so far
 };
 
 /// alpha_R at x_R in [0, 1].
