@@ -239,9 +239,17 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
       if (inflow[l] && below_surface(x, t) && room(x, 0.5 * d)) make(x);
     }
   }
+  return append_fluid_points(x_new, u_new, a_new, p_new, 0);
+}
+
+/// The new points go after the fluid points, before this step's boundary points (kept for
+/// output), at rest density; returns how many.
+template <int Dim, class Real, class B>
+Index FluidSolver<Dim, Real, B>::append_fluid_points(const std::vector<VecT>& x_new, const std::vector<VecT>& u_new,
+                                                     const std::vector<VecT>& a_new, const std::vector<Real>& p_new,
+                                                     std::uint8_t surface) {
   const Index added = static_cast<Index>(x_new.size());
   if (added == 0) return 0;
-  // the new points go after the fluid points, before this step's boundary points (kept for output)
   const auto at = static_cast<std::ptrdiff_t>(n_fluid_);
   auto insert = [&](auto& v, const auto& values) { v.insert(v.begin() + at, values.begin(), values.end()); };
   insert(cloud_.position, x_new);
@@ -253,10 +261,10 @@ Index FluidSolver<Dim, Real, B>::create_inflow_points(Real dt) {
   insert(cloud_.patch, std::vector<Index>(x_new.size(), -1));
   insert(cloud_.normal, std::vector<VecT>(x_new.size(), VecT::Zero()));
   insert(cloud_.parent, std::vector<Index>(x_new.size(), -1));
-  velocity_previous_.insert(velocity_previous_.end(), u_new.begin(), u_new.end());
-  density_.insert(density_.end(), x_new.size(), rest_density_);
-  free_surface_.insert(free_surface_.end(), x_new.size(), std::uint8_t(0));
-  free_surface_normal_.insert(free_surface_normal_.end(), x_new.size(), VecT::Zero());
+  insert(velocity_previous_, u_new);
+  density_.insert(density_.begin() + at, x_new.size(), rest_density_);
+  free_surface_.insert(free_surface_.begin() + at, x_new.size(), surface);
+  free_surface_normal_.insert(free_surface_normal_.begin() + at, x_new.size(), VecT::Zero());
   n_fluid_ += added;
   return added;
 }
@@ -318,6 +326,9 @@ Index FluidSolver<Dim, Real, B>::total_created() const {
                                                                          const Vec<D, double>&);                 \
   template void FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::prescribe_inflow(R);                               \
   template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::create_inflow_points(R);                          \
+  template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::append_fluid_points(                             \
+      const std::vector<Vec<D, R>>&, const std::vector<Vec<D, R>>&, const std::vector<Vec<D, R>>&,           \
+      const std::vector<R>&, std::uint8_t);                                                                \
   template std::vector<Vec<D, R>> FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::inflow_beyond(R) const;           \
   template Index FluidSolver<D, R, GW_INSTANTIATION_BACKEND>::total_created() const;
 #include "greenwater/instantiations.inc"

@@ -223,27 +223,9 @@ Index FluidSolver<Dim, Real, B>::relax_elevation(Real dt, Index& removed) {
     detail::compact(free_surface_normal_, keep);
     n_fluid_ = static_cast<Index>(keep.size());
   }
-  const Index added = static_cast<Index>(x_new.size());
   for (const auto& [zi, made] : made_by) relaxation_zones_[zi].created += made;
-  if (added == 0) return 0;
-  // appended to the fluid points, before this step's boundary points, as the inlets' new points are
-  const auto at = static_cast<std::ptrdiff_t>(n_fluid_);
-  auto insert = [&](auto& v, const auto& values) { v.insert(v.begin() + at, values.begin(), values.end()); };
-  insert(cloud_.position, x_new);
-  insert(cloud_.velocity, u_new);
-  insert(cloud_.acceleration, a_new);
-  insert(cloud_.acceleration_previous, a_new);
-  insert(cloud_.pressure, std::vector<Real>(x_new.size(), Real(0)));  // at the free surface
-  insert(cloud_.kind, std::vector<PointKind>(x_new.size(), PointKind::fluid));
-  insert(cloud_.patch, std::vector<Index>(x_new.size(), -1));
-  insert(cloud_.normal, std::vector<VecT>(x_new.size(), VecT::Zero()));
-  insert(cloud_.parent, std::vector<Index>(x_new.size(), -1));
-  velocity_previous_.insert(velocity_previous_.begin() + at, u_new.begin(), u_new.end());
-  density_.insert(density_.begin() + at, x_new.size(), rest_density_);
-  free_surface_.insert(free_surface_.begin() + at, x_new.size(), std::uint8_t(1));
-  free_surface_normal_.insert(free_surface_normal_.begin() + at, x_new.size(), VecT::Zero());
-  n_fluid_ += added;
-  return added;
+  // at the free surface: pressure 0
+  return append_fluid_points(x_new, u_new, a_new, std::vector<Real>(x_new.size(), Real(0)), 1);
 }
 
 #define GW_INSTANTIATE(D, R)                                                                       \

@@ -233,6 +233,8 @@ class FluidSolver {
   Index remove_outside();                               // cleanup.cpp, step 15
   void prescribe_inflow(Real dt);                       // inflow.cpp: the inlet points' u, du/dt at t + dt
   Index create_inflow_points(Real dt);                  // inflow.cpp: fluid points entering through the inlets
+  Index append_fluid_points(const std::vector<VecT>& x, const std::vector<VecT>& u, const std::vector<VecT>& a,
+                            const std::vector<Real>& p, std::uint8_t surface);  // inflow.cpp: new points after the fluid ones
   std::vector<VecT> inflow_beyond(Real dt) const;       // inflow.cpp: the far field's fluid behind the inlets, for the PBD density
   void prescribe_wall_motion(Real dt);                  // bodies.cpp: the walls' g, dg/dt at t + dt
   void integrate_body_loads();                          // bodies.cpp: force and moment on each body
